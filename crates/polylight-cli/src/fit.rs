@@ -1,0 +1,44 @@
+//! `polylight fit`: fit a GGX table and write it.
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use polylight::fit::{fit_table, FitOptions};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `polylight fit`.
+#[derive(clap::Args)]
+pub struct FitArgs {
+    /// Cells per side of the table (8..=256).
+    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u16).range(8..=256))]
+    size: u16,
+    /// Output table file (.pltc).
+    #[arg(long)]
+    out: PathBuf,
+    /// Do not draw a progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+pub fn run(args: &FitArgs) -> Result<ExitCode> {
+    let options = FitOptions { size: usize::from(args.size), ..FitOptions::default() };
+    let provenance = format!(
+        "polylight {} fit: `polylight fit --size {} --out {}`; GGX, height-correlated Smith G2, L3 metric; settings {:?}",
+        env!("CARGO_PKG_VERSION"),
+        args.size,
+        args.out.file_name().map(|n| n.to_string_lossy()).unwrap_or_default(),
+        options.cell
+    );
+    let total = (options.size * options.size) as u64;
+    let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(total) };
+    bar.set_style(
+        ProgressStyle::with_template("fitting {bar:40} {pos}/{len} cells, {elapsed} elapsed, eta {eta}")
+            .expect("static template"),
+    );
+    let (table, report) = fit_table(&options, provenance, &|done, _| bar.set_position(done as u64))?;
+    bar.finish_and_clear();
+    table.write(&args.out).with_context(|| format!("writing {}", args.out.display()))?;
+    eprint!("{report}");
+    eprintln!("wrote {}", args.out.display());
+    Ok(ExitCode::SUCCESS)
+}

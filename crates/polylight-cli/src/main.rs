@@ -1,0 +1,38 @@
+//! `polylight`: fit LTC tables and evaluate area-light shading from the command line.
+
+mod eval;
+mod fit;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Polygonal area lights with Linearly Transformed Cosines.
+#[derive(Parser)]
+#[command(name = "polylight", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Fit an LTC table for GGX.
+    Fit(fit::FitArgs),
+    /// Evaluate shading queries read as JSON Lines on stdin.
+    Eval(eval::EvalArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Fit(args) => fit::run(&args),
+        Command::Eval(args) => eval::run(&args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(error) => {
+            eprintln!("polylight: {error:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

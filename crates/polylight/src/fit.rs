@@ -1,0 +1,20 @@
+//! Fitting LTC tables to a BRDF (Heitz et al. 2016, section 4).
+//!
+//! For each cell `(roughness, view)`, [`fit_cell`] finds `M = R [[m11, 0, m13], [0, m22, 0],
+//! [0, 0, 1]]`, where `R` turns +z to the lobe's average direction, minimising the L3 distance
+//! between the normalised lobe `f cos / norm` and the LTC (see [`lobe_samples`] for the metric
+//! and why). [`fit_table`] fits every cell on all cores and returns a [`FitReport`]; it prints
+//! nothing and reports progress through a callback.
+
+pub mod albedo;
+pub mod cell;
+pub mod lobe_samples;
+pub mod nelder_mead;
+pub mod report;
+pub mod table_fit;
+
+pub use albedo::{lobe_albedo, LobeAlbedo};
+pub use cell::{fit_cell, CellFit, CellFitSettings, LobeParams};
+pub use lobe_samples::LobeSamples;
+pub use report::{CellReport, FitReport};
+pub use table_fit::{fit_table, FitOptions};

@@ -1,0 +1,138 @@
+//! Fitting one table cell.
+
+use super::lobe_samples::{LobeSamples, Power};
+use super::nelder_mead::minimize;
+use super::{lobe_albedo, LobeAlbedo};
+use crate::brdf::Ggx;
+use crate::table::TableEntry;
+use glam::{DMat3, DVec3};
+
+/// The free parameters of `M = R [[m11, 0, m13], [0, m22, 0], [0, 0, 1]]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LobeParams {
+    /// Scale along the lobe frame's X (in the plane of incidence).
+    pub m11: f64,
+    /// Scale along Y.
+    pub m22: f64,
+    /// Shear of Z into X.
+    pub m13: f64,
+}
+
+impl LobeParams {
+    /// The clamped cosine (`M = R`).
+    pub const COSINE: Self = Self { m11: 1.0, m22: 1.0, m13: 0.0 };
+
+    /// `M` for the lobe frame whose Z axis is `average_direction` (unit, in the xz-plane).
+    #[must_use]
+    pub fn m(&self, average_direction: DVec3) -> DMat3 {
+        let z = average_direction;
+        let x = DVec3::new(z.z, 0.0, -z.x);
+        let rotation = DMat3::from_cols(x, DVec3::Y, z);
+        let shape = DMat3::from_cols(
+            DVec3::new(self.m11, 0.0, 0.0),
+            DVec3::new(0.0, self.m22, 0.0),
+            DVec3::new(self.m13, 0.0, 1.0),
+        );
+        rotation * shape
+    }
+}
+
+/// The outcome of fitting one cell.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CellFit {
+    /// Fitted parameters.
+    pub params: LobeParams,
+    /// `M^-1` normalised so its middle element is 1.
+    pub m_inv: DMat3,
+    /// The albedo terms.
+    pub albedo: LobeAlbedo,
+    /// The L3 distance at the optimum.
+    pub l3_distance: f64,
+    /// The L1 distance `∫ |g - D|` at the optimum (in [0, 2]; half of it bounds the relative
+    /// error of any light's specular integral).
+    pub l1_distance: f64,
+    /// Objective evaluations used.
+    pub evaluations: usize,
+}
+
+impl CellFit {
+    /// The table entry.
+    #[must_use]
+    pub fn entry(&self) -> TableEntry {
+        let m = self.m_inv;
+        TableEntry {
+            m_inv: [m.x_axis.x as f32, m.x_axis.z as f32, m.z_axis.x as f32, m.z_axis.z as f32],
+            norm: self.albedo.norm as f32,
+            fresnel: self.albedo.fresnel as f32,
+        }
+    }
+}
+
+/// Sample counts and stopping rule of a fit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CellFitSettings {
+    /// VNDF grid per axis for the metric.
+    pub brdf_samples_per_axis: usize,
+    /// Uniform-sphere grid per axis for the metric.
+    pub uniform_samples_per_axis: usize,
+    /// Midpoint grid per axis for the albedo terms.
+    pub albedo_samples_per_axis: usize,
+    /// Relative tolerance of Nelder-Mead.
+    pub tolerance: f64,
+    /// Most objective evaluations per Nelder-Mead run.
+    pub max_evaluations: usize,
+}
+
+impl Default for CellFitSettings {
+    fn default() -> Self {
+        Self {
+            brdf_samples_per_axis: 32,
+            uniform_samples_per_axis: 16,
+            albedo_samples_per_axis: 128,
+            tolerance: 1e-7,
+            max_evaluations: 600,
+        }
+    }
+}
+
+/// Fits the LTC of the GGX lobe `alpha` at `cos_theta` (view `(sin, 0, cos)`), starting from
+/// `start`. Nelder-Mead runs on `(ln m11, ln m22, m13)` (scales are positive and span four
+/// decades), then restarts once from its result, a standard guard against a collapsed simplex.
+#[must_use]
+pub fn fit_cell(alpha: f64, cos_theta: f64, start: LobeParams, settings: &CellFitSettings) -> CellFit {
+    let ggx = Ggx::new(alpha);
+    let cos_theta = cos_theta.clamp(crate::table::COS_THETA_MIN, 1.0);
+    let view = DVec3::new((1.0 - cos_theta * cos_theta).max(0.0).sqrt(), 0.0, cos_theta);
+    let albedo = lobe_albedo(ggx, view, settings.albedo_samples_per_axis);
+    let samples = LobeSamples::new(
+        ggx,
+        view,
+        albedo.norm.max(f64::MIN_POSITIVE),
+        settings.brdf_samples_per_axis,
+        settings.uniform_samples_per_axis,
+    );
+    let direction = samples.average_direction();
+    let params_of = |x: &[f64; 3]| LobeParams { m11: x[0].exp(), m22: x[1].exp(), m13: x[2] };
+    let objective = |x: &[f64; 3]| samples.distance(params_of(x).m(direction).inverse(), Power::Three);
+    let mut x = [start.m11.ln(), start.m22.ln(), start.m13];
+    let mut evaluations = 0;
+    let mut value = f64::INFINITY;
+    for _ in 0..2 {
+        let step = [0.1, 0.1, 0.05 * start.m11.max(0.01)];
+        let found = minimize(objective, x, step, settings.tolerance, settings.max_evaluations);
+        x = found.x;
+        value = found.value;
+        evaluations += found.evaluations;
+    }
+    let params = params_of(&x);
+    let m_inv = params.m(direction).inverse();
+    let m_inv = m_inv * (1.0 / m_inv.y_axis.y);
+    CellFit {
+        params,
+        m_inv,
+        albedo,
+        l3_distance: value,
+        l1_distance: samples.distance(m_inv, Power::One),
+        evaluations,
+    }
+}

@@ -1,0 +1,135 @@
+//! A fixed, deterministic quadrature of the sphere for one BRDF lobe: the fitter's error metric.
+//!
+//! The metric is the L3 distance `∫ |g(L) - D(L)|^3 dL` between the normalised lobe
+//! `g = f cos / norm` and the LTC `D`, as in Heitz et al. 2016 (section 4, "we minimise the L3
+//! error"): the cube weighs the peak, where both the lobe's energy and the visible highlights
+//! are, more than the tails; L2 or L1 fits were found to blur highlights.
+//!
+//! The integral is estimated with a fixed set of directions drawn once per cell: a stratified
+//! VNDF grid (the lobe's own importance sampling) and a stratified uniform-sphere grid (which
+//! covers wherever the LTC puts mass the lobe lacks, e.g. below the horizon), combined with
+//! the balance heuristic. Because the points do not move with the candidate matrix, the
+//! objective is a smooth deterministic function of the LTC parameters: Nelder-Mead converges
+//! cleanly, and each evaluation costs only a matrix-vector product per point (the lobe values
+//! are computed once), which is what makes the fit fast.
+
+use crate::brdf::Ggx;
+use glam::{DMat3, DVec2, DVec3};
+use std::f64::consts::{FRAC_1_PI, PI, TAU};
+
+/// The sample directions (structure of arrays), lobe values and quadrature weights.
+#[derive(Clone, Debug)]
+pub struct LobeSamples {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+    /// Normalised lobe value at each direction.
+    lobe: Vec<f64>,
+    /// Balance-heuristic quadrature weight of each direction.
+    weight: Vec<f64>,
+    /// Lobe average direction (unit, in the xz-plane).
+    average_direction: DVec3,
+}
+
+impl LobeSamples {
+    /// Draws `brdf_n^2` VNDF and `uniform_n^2` uniform directions for the GGX lobe at `view`,
+    /// normalising the lobe by `norm` (its albedo).
+    #[must_use]
+    pub fn new(ggx: Ggx, view: DVec3, norm: f64, brdf_n: usize, uniform_n: usize) -> Self {
+        let n_brdf = (brdf_n * brdf_n) as f64;
+        let n_uniform = (uniform_n * uniform_n) as f64;
+        let uniform_pdf = 1.0 / (4.0 * PI);
+        let capacity = brdf_n * brdf_n + uniform_n * uniform_n;
+        let mut s = Self {
+            x: Vec::with_capacity(capacity),
+            y: Vec::with_capacity(capacity),
+            z: Vec::with_capacity(capacity),
+            lobe: Vec::with_capacity(capacity),
+            weight: Vec::with_capacity(capacity),
+            average_direction: DVec3::Z,
+        };
+        let mut push = |l: DVec3| {
+            let weight = 1.0 / (n_brdf * ggx.pdf_l(view, l) + n_uniform * uniform_pdf);
+            s.x.push(l.x);
+            s.y.push(l.y);
+            s.z.push(l.z);
+            s.lobe.push(ggx.eval_cos(view, l) / norm);
+            s.weight.push(weight);
+        };
+        for j in 0..brdf_n {
+            for i in 0..brdf_n {
+                let u = DVec2::new((i as f64 + 0.5) / brdf_n as f64, (j as f64 + 0.5) / brdf_n as f64);
+                push(ggx.sample_l(view, u));
+            }
+        }
+        for j in 0..uniform_n {
+            for i in 0..uniform_n {
+                let z = 1.0 - 2.0 * (j as f64 + 0.5) / uniform_n as f64;
+                let phi = TAU * (i as f64 + 0.5) / uniform_n as f64;
+                let r = (1.0 - z * z).max(0.0).sqrt();
+                push(DVec3::new(r * phi.cos(), r * phi.sin(), z));
+            }
+        }
+        let mut average = DVec3::ZERO;
+        for i in 0..s.len() {
+            average += DVec3::new(s.x[i], 0.0, s.z[i]) * (s.lobe[i] * s.weight[i]);
+        }
+        s.average_direction = average.try_normalize().unwrap_or(DVec3::Z);
+        s
+    }
+
+    /// Number of directions.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// True if there are no directions.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// The lobe's average direction `normalize(∫ g(L) L dL)`, in the xz-plane.
+    #[must_use]
+    pub fn average_direction(&self) -> DVec3 {
+        self.average_direction
+    }
+
+    /// `∫ |g - D|^p dL` for the LTC with inverse matrix `m_inv` (`p` = 3 is the fit metric,
+    /// `p` = 1 the total-variation distance reported by the fit).
+    #[must_use]
+    pub fn distance(&self, m_inv: DMat3, power: Power) -> f64 {
+        let det = m_inv.determinant();
+        if !(det > 0.0) {
+            return f64::INFINITY;
+        }
+        let [c0, c1, c2] = m_inv.to_cols_array_2d();
+        let scale = det * FRAC_1_PI;
+        let mut sum = 0.0;
+        for i in 0..self.len() {
+            let (x, y, z) = (self.x[i], self.y[i], self.z[i]);
+            let wx = c0[0] * x + c1[0] * y + c2[0] * z;
+            let wy = c0[1] * x + c1[1] * y + c2[1] * z;
+            let wz = c0[2] * x + c1[2] * y + c2[2] * z;
+            let len2 = wx * wx + wy * wy + wz * wz;
+            let ltc = wz.max(0.0) * scale / (len2 * len2);
+            let diff = (self.lobe[i] - ltc).abs();
+            let term = match power {
+                Power::One => diff,
+                Power::Three => diff * diff * diff,
+            };
+            sum += self.weight[i] * term;
+        }
+        sum
+    }
+}
+
+/// The exponent of a distance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Power {
+    /// L1: total variation (times 2); bounds the error of any light's integral.
+    One,
+    /// L3: the fit metric.
+    Three,
+}

@@ -1,0 +1,80 @@
+//! Fitting a whole table on all cores.
+
+use super::cell::{fit_cell, CellFitSettings, LobeParams};
+use super::report::{CellReport, FitReport};
+use crate::brdf::Ggx;
+use crate::table::{cell_coords, LtcTable, TableError, SIZE_RANGE};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+/// Options of [`fit_table`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FitOptions {
+    /// Cells per side (8..=256).
+    pub size: usize,
+    /// Per-cell settings.
+    pub cell: CellFitSettings,
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        Self { size: crate::table::DEFAULT_SIZE, cell: CellFitSettings::default() }
+    }
+}
+
+/// Fits a GGX table. Each view row is fitted from the roughest cell down, each cell starting
+/// from its rougher neighbour; rows run in parallel and depend on nothing else, so the result is
+/// the same for any thread count. `progress(done, total)` is called after every cell.
+pub fn fit_table(
+    options: &FitOptions,
+    provenance: String,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<(LtcTable, FitReport), TableError> {
+    let size = options.size;
+    if !SIZE_RANGE.contains(&size) {
+        return Err(TableError::Size(size as u64));
+    }
+    let start = Instant::now();
+    let total = size * size;
+    let done = AtomicUsize::new(0);
+    let rows: Vec<Vec<(super::CellFit, CellReport)>> = (0..size)
+        .into_par_iter()
+        .map(|t| {
+            let mut params = LobeParams::COSINE;
+            let mut row = Vec::with_capacity(size);
+            for a in (0..size).rev() {
+                let coords = cell_coords(size, a, t);
+                let alpha = Ggx::from_roughness(coords.roughness).alpha();
+                let fit = fit_cell(alpha, coords.cos_theta, params, &options.cell);
+                params = fit.params;
+                row.push((
+                    fit,
+                    CellReport {
+                        a,
+                        t,
+                        alpha,
+                        cos_theta: coords.cos_theta,
+                        l1_distance: fit.l1_distance,
+                        l3_distance: fit.l3_distance,
+                        evaluations: fit.evaluations,
+                        norm: fit.albedo.norm,
+                    },
+                ));
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+            }
+            row.reverse();
+            row
+        })
+        .collect();
+    let (fits, cells): (Vec<_>, Vec<_>) = rows.into_iter().flatten().unzip();
+    let entries = fits.iter().map(super::CellFit::entry).collect();
+    let table = LtcTable::new(size, entries, provenance)?;
+    let report = FitReport {
+        size,
+        cells,
+        threads: rayon::current_num_threads(),
+        wall_seconds: start.elapsed().as_secs_f64(),
+    };
+    Ok((table, report))
+}

@@ -1,0 +1,43 @@
+//! # polylight
+//!
+//! Shading with polygonal area lights by Linearly Transformed Cosines (LTC): Heitz, Dupuy,
+//! Hill and Neubelt, "Real-Time Polygonal-Light Shading with Linearly Transformed Cosines",
+//! ACM Transactions on Graphics 35(4) (SIGGRAPH 2016).
+//!
+//! ## Conventions (stated once, used everywhere)
+//! - **Local shading frame**: normal +z, shading point at the origin, view `V` in the
+//!   xz-plane with `V.x >= 0` and `V.z > 0`. [`ShadingFrame`] builds it from world vectors.
+//! - **Roughness**: `alpha` is the GGX parameter; `roughness` is perceptual and
+//!   `alpha = roughness^2`. Alpha is valid in `[1e-4, 1]` ([`brdf::Ggx::ALPHA_MIN`] says why).
+//! - **BRDF**: isotropic GGX with height-correlated Smith masking-shadowing
+//!   `G2 = 1 / (1 + Lambda(V) + Lambda(L))`. The fitted lobe is `f cos = D G2 / (4 V.z)` with
+//!   Fresnel 1; Schlick's Fresnel enters through two table terms:
+//!   `specular = LTC integral * (f0 norm + (1 - f0) fresnel)`.
+//! - **Lights** emit radiance 1 per unit colour. A one-sided light emits toward its normal,
+//!   the right-hand-rule (Newell) normal of its vertex order: its vertices appear
+//!   counter-clockwise from the lit side. Two-sided lights emit on both sides. Positions are
+//!   relative to the shading point.
+//! - **Tables**: `size x size` (default 64) over perceptual roughness (columns, fastest) and
+//!   `sqrt(1 - cos theta_V)` (rows), storing `M^-1` normalised by its middle element in the
+//!   frame `(T1, T2, N)`, `norm` and `fresnel`: the layout engines read. See [`table`].
+//!
+//! ## Totality
+//! The math is total: degenerate input gives a documented finite result (a light whose plane
+//! contains the shading point gives 0, a one-sided light seen from behind gives 0, a light
+//! below the horizon gives exactly 0). Validation of user input ([`Polygon::new`],
+//! [`ShadingFrame::new`], [`brdf::Ggx::try_new`], table files) returns errors naming the
+//! offending value.
+
+pub mod brdf;
+pub mod fit;
+pub mod frame;
+pub mod ltc;
+pub mod polygon;
+pub mod shade;
+pub mod table;
+
+pub use frame::{FrameError, ShadingFrame};
+pub use ltc::Ltc;
+pub use polygon::{Polygon, PolygonError, Sides};
+pub use shade::{shade, Shading, SpecularLobe};
+pub use table::{LtcTable, TableEntry};

@@ -1,0 +1,200 @@
+//! Planar polygonal lights: validation, horizon clipping and the closed-form contour integral.
+//!
+//! A [`Polygon`] holds 3 to [`MAX_VERTICES`] vertices of a simple planar polygon (convex or
+//! not), given relative to the shading point. Its *normal* is the Newell normal, i.e. the
+//! right-hand rule: a one-sided light emits toward the side from which its vertices are seen
+//! counter-clockwise.
+
+mod clip;
+mod contour;
+mod edge;
+
+pub use clip::clip_to_upper_hemisphere;
+pub use contour::{Contour, CONTOUR_CAPACITY};
+pub use edge::{edge_integral_exact, edge_integral_fast, theta_over_sin_fast};
+
+use glam::{DMat3, DVec3};
+use std::f64::consts::TAU;
+
+/// Most vertices a light polygon may have.
+pub const MAX_VERTICES: usize = 16;
+
+/// Relative tolerance of the planarity check: every vertex must lie within
+/// `PLANARITY_TOLERANCE * diameter` of the polygon's best-fit plane.
+pub const PLANARITY_TOLERANCE: f64 = 1e-4;
+
+/// What is wrong with a polygon.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum PolygonError {
+    /// Fewer than 3 or more than [`MAX_VERTICES`] vertices.
+    #[error("polygon has {0} vertices; it needs 3 to {MAX_VERTICES}")]
+    VertexCount(usize),
+    /// A coordinate is NaN or infinite.
+    #[error("polygon vertex {index} is not finite: {vertex:?}")]
+    NotFinite {
+        /// Index of the vertex.
+        index: usize,
+        /// Its coordinates.
+        vertex: [f64; 3],
+    },
+    /// The vertices span no area (collinear or coincident).
+    #[error("polygon is degenerate: its vertices span no area")]
+    Degenerate,
+    /// A vertex lies too far from the plane of the others.
+    #[error("polygon is not planar: vertex {index} is {distance:.3e} from the plane (tolerance {tolerance:.3e})")]
+    NotPlanar {
+        /// Index of the worst vertex.
+        index: usize,
+        /// Its distance from the best-fit plane.
+        distance: f64,
+        /// The allowed distance.
+        tolerance: f64,
+    },
+}
+
+/// A validated planar polygon, vertices relative to the shading point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Polygon {
+    vertices: [DVec3; MAX_VERTICES],
+    len: usize,
+    normal: DVec3,
+}
+
+impl Polygon {
+    /// Validates `vertices`: 3..=16 finite points spanning an area and lying in one plane.
+    pub fn new(vertices: &[DVec3]) -> Result<Self, PolygonError> {
+        let len = vertices.len();
+        if !(3..=MAX_VERTICES).contains(&len) {
+            return Err(PolygonError::VertexCount(len));
+        }
+        if let Some(index) = vertices.iter().position(|v| !v.is_finite()) {
+            return Err(PolygonError::NotFinite { index, vertex: vertices[index].to_array() });
+        }
+        let newell = newell_normal(vertices);
+        let diameter = vertices
+            .iter()
+            .flat_map(|a| vertices.iter().map(move |b| a.distance(*b)))
+            .fold(0.0, f64::max);
+        // Area below (1e-12 diameter)^2 is indistinguishable from rounding noise.
+        if !(newell.length() > 1e-12 * diameter * diameter) {
+            return Err(PolygonError::Degenerate);
+        }
+        let normal = newell.normalize();
+        let centroid = vertices.iter().copied().sum::<DVec3>() / len as f64;
+        let tolerance = PLANARITY_TOLERANCE * diameter;
+        let (index, distance) = vertices
+            .iter()
+            .map(|v| (v - centroid).dot(normal).abs())
+            .enumerate()
+            .fold((0, 0.0), |best, (i, d)| if d > best.1 { (i, d) } else { best });
+        if distance > tolerance {
+            return Err(PolygonError::NotPlanar { index, distance, tolerance });
+        }
+        let mut stored = [DVec3::ZERO; MAX_VERTICES];
+        stored[..len].copy_from_slice(vertices);
+        Ok(Self { vertices: stored, len, normal })
+    }
+
+    /// The vertices, in the order given.
+    #[must_use]
+    pub fn vertices(&self) -> &[DVec3] {
+        &self.vertices[..self.len]
+    }
+
+    /// Unit normal by the right-hand rule (the emitting side of a one-sided light).
+    #[must_use]
+    pub fn normal(&self) -> DVec3 {
+        self.normal
+    }
+
+    /// Signed distance of the shading point (origin) from the polygon's plane, positive on the
+    /// side the normal points to.
+    #[must_use]
+    pub fn origin_side(&self) -> f64 {
+        let centroid = self.vertices().iter().copied().sum::<DVec3>() / self.len as f64;
+        -centroid.dot(self.normal)
+    }
+}
+
+/// Newell's normal: twice the vector area of the polygon (exact for planar simple polygons,
+/// convex or not).
+#[must_use]
+pub fn newell_normal(vertices: &[DVec3]) -> DVec3 {
+    let n = vertices.len();
+    (0..n).map(|i| vertices[i].cross(vertices[(i + 1) % n])).sum::<DVec3>()
+}
+
+/// Which sides of a light emit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Sides {
+    /// Emits toward its normal only (counter-clockwise winding seen from the lit side).
+    #[default]
+    One,
+    /// Emits on both sides.
+    Two,
+}
+
+/// The vector form factor `F = (1/2pi) sum_edges theta_ij normalize(p_i x p_j)` of a closed
+/// contour, computed with the exact edge integral (Heitz et al. 2016, eq. 11; Arvo 1994).
+///
+/// For a contour wound clockwise as seen from the origin, `F` points toward the light and `F.z`
+/// is the (unclipped) form factor. Vertices need not be unit length; zero vertices are skipped.
+#[must_use]
+pub fn vector_form_factor(points: &[DVec3]) -> DVec3 {
+    let n = points.len();
+    let mut sum = DVec3::ZERO;
+    for i in 0..n {
+        let a = points[i].normalize_or_zero();
+        let b = points[(i + 1) % n].normalize_or_zero();
+        sum += edge_integral_exact(a, b);
+    }
+    sum / TAU
+}
+
+/// The cosine-weighted solid angle `(1/pi) ∫ max(0, L.z) dL` of the light seen from the
+/// origin: the diffuse form factor with the light clipped to the upper hemisphere.
+///
+/// One-sided lights seen from behind, and lights whose plane contains the origin, give 0.
+#[must_use]
+pub fn form_factor(polygon: &Polygon, sides: Sides) -> f64 {
+    transformed_form_factor(polygon, sides, DMat3::IDENTITY, false)
+}
+
+/// `(1/pi) ∫ max(0, w.z) dw` over the image of the light under the linear map `m_inv`
+/// (which must have a positive determinant), the image clipped to the upper hemisphere: the
+/// LTC integral of Heitz et al. 2016, eq. 10.
+///
+/// With `clip_horizon_first`, the light is first clipped to the true horizon z >= 0, so the
+/// parts of an LTC lobe that leak below the surface never pick up light from below it, and a
+/// light entirely below the horizon gives exactly 0.
+#[must_use]
+pub fn transformed_form_factor(polygon: &Polygon, sides: Sides, m_inv: DMat3, clip_horizon_first: bool) -> f64 {
+    let side = polygon.origin_side();
+    if side == 0.0 || (sides == Sides::One && side < 0.0) {
+        return 0.0;
+    }
+    let mut image = Contour::new();
+    if clip_horizon_first {
+        let mut horizon = Contour::new();
+        clip_to_upper_hemisphere(polygon.vertices(), &mut horizon);
+        for p in horizon.points() {
+            image.push(m_inv * *p);
+        }
+    } else {
+        for p in polygon.vertices() {
+            image.push(m_inv * *p);
+        }
+    }
+    if image.len() < 3 {
+        return 0.0;
+    }
+    let mut clipped = Contour::new();
+    clip_to_upper_hemisphere(image.points(), &mut clipped);
+    if clipped.len() < 3 {
+        return 0.0;
+    }
+    // Seen from the origin, a light lit from its front is counter-clockwise: flip it.
+    let orientation = if side > 0.0 { -1.0 } else { 1.0 };
+    // Rounding can leave a tiny negative value for lights grazing the horizon.
+    (orientation * vector_form_factor(clipped.points()).z).max(0.0)
+}
