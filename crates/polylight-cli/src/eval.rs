@@ -1,12 +1,287 @@
-//! `polylight eval`: placeholder until the eval verb lands.
+//! `polylight eval`: shade queries read as JSON Lines on stdin, one answer line per query.
 
-use anyhow::Result;
+mod query;
+
+use anyhow::{Context, Result};
+use glam::DVec3;
+use polylight::brdf::Ggx;
+use polylight::{FrameError, LtcTable, Polygon, ShadingFrame, Sides};
+use polylight_reference::ReferenceError;
+use query::Query;
+use rayon::prelude::*;
+use serde::Serialize;
+use serde_json::Value;
+use std::io::{self, BufRead, BufWriter, Write};
+use std::path::PathBuf;
 use std::process::ExitCode;
+
+/// Lines read, then answered in parallel, per chunk.
+const CHUNK_LINES: usize = 8192;
+
+const FORMAT_HELP: &str = "\
+Input: JSON Lines on stdin, one query object per line; blank (all-whitespace) lines are skipped
+silently and produce no output. Fields:
+  id          any JSON value, echoed in the answer (optional; null when absent)
+  alpha       GGX alpha in [1e-4, 1]              } exactly one of the two;
+  roughness   perceptual roughness in [0.01, 1]   } alpha = roughness^2
+  f0          Schlick Fresnel reflectance at normal incidence, in [0, 1] (default 1)
+  view        [x, y, z] toward the viewer, any length, above the surface
+  polygon     [[x, y, z], ...] 3 to 16 vertices of a planar light, relative to the shading
+              point; a one-sided light emits toward the side from which its vertices are seen
+              counter-clockwise
+  two_sided   true or false (default false)
+  normal      [x, y, z] surface normal, any length (default [0, 0, 1])
+Unknown or duplicate fields are errors.
+
+Output: one JSON line per query, in input order:
+  {\"id\": ..., \"specular\": S, \"diffuse\": D}
+S is the LTC estimate of the integral over the light of f_GGX cos (Schlick Fresnel from f0), D is
+(1/pi) times the integral of cos over the light clipped to the hemisphere; the light has radiance
+1. With --reference the answer also holds \"specular_ref\", \"specular_stderr\", \"diffuse_ref\" and
+\"diffuse_stderr\": Monte Carlo ground truth and its standard error (MIS, --samples per
+technique, the seed of line n derived from --seed and n, so the output does not depend on the
+number of threads).
+A line that cannot be answered gives {\"id\": ..., \"error\": \"...\"} naming the field (id null when
+it cannot be recovered); the other lines are still answered and the exit status is 1.";
 
 /// Arguments of `polylight eval`.
 #[derive(clap::Args)]
-pub struct EvalArgs {}
+#[command(after_help = FORMAT_HELP)]
+pub struct EvalArgs {
+    /// Also compute Monte Carlo ground truth (polylight-reference) for every query.
+    #[arg(long)]
+    reference: bool,
+    /// Samples per technique for --reference (at least 2, so a standard error exists).
+    #[arg(long, default_value_t = 65536, requires = "reference", value_parser = clap::value_parser!(u32).range(2..))]
+    samples: u32,
+    /// Base seed for --reference.
+    #[arg(long, default_value_t = 1, requires = "reference")]
+    seed: u64,
+    /// LTC table file (.pltc) to use instead of the built-in 64x64 GGX table.
+    #[arg(long, value_name = "FILE")]
+    table: Option<PathBuf>,
+}
 
-pub fn run(_args: &EvalArgs) -> Result<ExitCode> {
-    anyhow::bail!("eval is not built yet")
+pub fn run(args: &EvalArgs) -> Result<ExitCode> {
+    let loaded;
+    let table = match &args.table {
+        Some(path) => {
+            loaded =
+                LtcTable::read(path).with_context(|| format!("--table {}: cannot use this table", path.display()))?;
+            &loaded
+        }
+        None => LtcTable::ggx(),
+    };
+    let reference = args.reference.then_some(ReferenceSettings { samples: args.samples, seed: args.seed });
+    let evaluator = Evaluator { table, reference };
+
+    let mut input = io::stdin().lock();
+    let mut output = BufWriter::with_capacity(1 << 16, io::stdout().lock());
+    let mut all_ok = true;
+    let mut line_number = 0u64;
+    let mut chunk: Vec<(u64, Vec<u8>)> = Vec::with_capacity(CHUNK_LINES);
+    loop {
+        chunk.clear();
+        let mut eof = false;
+        while chunk.len() < CHUNK_LINES {
+            let mut bytes = Vec::new();
+            if input.read_until(b'\n', &mut bytes).context("reading stdin")? == 0 {
+                eof = true;
+                break;
+            }
+            line_number += 1;
+            chunk.push((line_number, bytes));
+        }
+        let answers: Vec<Option<Answer>> =
+            chunk.par_iter().map(|(number, bytes)| evaluator.answer(*number, bytes)).collect();
+        for answer in answers.into_iter().flatten() {
+            all_ok &= answer.ok;
+            output.write_all(answer.json.as_bytes()).context("writing stdout")?;
+            output.write_all(b"\n").context("writing stdout")?;
+        }
+        if eof {
+            break;
+        }
+    }
+    output.flush().context("writing stdout")?;
+    Ok(if all_ok { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+}
+
+#[derive(Clone, Copy)]
+struct ReferenceSettings {
+    samples: u32,
+    seed: u64,
+}
+
+struct Evaluator<'t> {
+    table: &'t LtcTable,
+    reference: Option<ReferenceSettings>,
+}
+
+/// One output line (no newline) and whether it is a result rather than an error.
+struct Answer {
+    json: String,
+    ok: bool,
+}
+
+/// The numbers of one answer.
+struct Numbers {
+    specular: f64,
+    diffuse: f64,
+    reference: Option<ReferenceFields>,
+}
+
+#[derive(Serialize)]
+struct Success<'a> {
+    id: &'a Value,
+    specular: f64,
+    diffuse: f64,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    reference: Option<&'a ReferenceFields>,
+}
+
+#[derive(Serialize)]
+struct ReferenceFields {
+    specular_ref: f64,
+    specular_stderr: f64,
+    diffuse_ref: f64,
+    diffuse_stderr: f64,
+}
+
+#[derive(Serialize)]
+struct Failure<'a> {
+    id: &'a Value,
+    error: &'a str,
+}
+
+impl Evaluator<'_> {
+    /// The answer to input line `number` (1-based), None for a blank line.
+    fn answer(&self, number: u64, bytes: &[u8]) -> Option<Answer> {
+        let bytes = bytes.strip_suffix(b"\n").unwrap_or(bytes);
+        let bytes = bytes.strip_suffix(b"\r").unwrap_or(bytes);
+        let (id, result) = match std::str::from_utf8(bytes) {
+            Ok(line) if line.trim().is_empty() => return None,
+            Ok(line) => {
+                let (id, query) = query::parse(line);
+                (id, query.and_then(|q| self.evaluate(number, &q)))
+            }
+            Err(error) => (
+                query::recover_id(&String::from_utf8_lossy(bytes)),
+                Err(format!("line is not valid UTF-8 (byte {})", error.valid_up_to())),
+            ),
+        };
+        let json = match &result {
+            Ok(n) => serde_json::to_string(&Success {
+                id: &id,
+                specular: n.specular,
+                diffuse: n.diffuse,
+                reference: n.reference.as_ref(),
+            }),
+            Err(message) => serde_json::to_string(&Failure { id: &id, error: message }),
+        };
+        // Serialising a `Value` and finite floats cannot fail; stay total anyway.
+        let json = json.unwrap_or_else(|e| format!(r#"{{"id":null,"error":"cannot write the answer: {e}"}}"#));
+        Some(Answer { json, ok: result.is_ok() })
+    }
+
+    /// Shades one query: world space to the shading frame, core validation, LTC, reference.
+    fn evaluate(&self, number: u64, query: &Query) -> Result<Numbers, String> {
+        let frame = ShadingFrame::new(tame(query.normal), tame(query.view)).map_err(|e| match e {
+            FrameError::Normal(_) => format!("field `normal`: {e}"),
+            FrameError::View(_) | FrameError::BelowHorizon { .. } => format!("field `view`: {e}"),
+        })?;
+        let local = to_local(&frame, &query.polygon);
+        if let Some(i) = local.iter().position(|p| *p == DVec3::ZERO) {
+            return Err(format!("field `polygon`: vertex {i} is at the shading point (0, 0, 0)"));
+        }
+        let polygon = Polygon::new(&local).map_err(|e| format!("field `polygon`: {e}"))?;
+        let alpha = Ggx::try_new(query.alpha).map_err(|e| format!("field `alpha`: {e}"))?.alpha();
+        let sides = if query.two_sided { Sides::Two } else { Sides::One };
+        let view = frame.local_view();
+        let shading = polylight::shade(self.table, alpha, query.f0, view, &polygon, sides);
+        let reference = match self.reference {
+            None => None,
+            Some(settings) => {
+                let reference_query = polylight_reference::Query {
+                    vertices: local,
+                    view,
+                    alpha,
+                    f0: query.f0,
+                    two_sided: query.two_sided,
+                };
+                let r = polylight_reference::reference(
+                    &reference_query,
+                    settings.samples,
+                    line_seed(settings.seed, number),
+                )
+                .map_err(reference_error)?;
+                Some(ReferenceFields {
+                    specular_ref: r.specular.mean,
+                    specular_stderr: r.specular.stderr,
+                    diffuse_ref: r.diffuse.mean,
+                    diffuse_stderr: r.diffuse.stderr,
+                })
+            }
+        };
+        let mut numbers = vec![("specular", shading.specular), ("diffuse", shading.diffuse)];
+        if let Some(r) = &reference {
+            numbers.extend([
+                ("specular_ref", r.specular_ref),
+                ("specular_stderr", r.specular_stderr),
+                ("diffuse_ref", r.diffuse_ref),
+                ("diffuse_stderr", r.diffuse_stderr),
+            ]);
+        }
+        if let Some((name, value)) = numbers.iter().find(|(_, value)| !value.is_finite()) {
+            return Err(format!("internal error: `{name}` came out as {value}; please report this query"));
+        }
+        Ok(Numbers { specular: shading.specular, diffuse: shading.diffuse, reference })
+    }
+}
+
+/// Directions and positions far outside `[1e-100, 1e100]` would overflow or underflow in
+/// lengths and cross products; everything computed is invariant to a common positive scale,
+/// so such input is brought to unit size first. Ordinary input is left bit for bit as given.
+fn scale_of(max_abs: f64) -> f64 {
+    if max_abs > 1e100 || (max_abs > 0.0 && max_abs < 1e-100) { max_abs } else { 1.0 }
+}
+
+fn tame(v: DVec3) -> DVec3 {
+    v / scale_of(v.abs().max_element())
+}
+
+fn to_local(frame: &ShadingFrame, polygon: &[DVec3]) -> Vec<DVec3> {
+    let scale = scale_of(polygon.iter().map(|p| p.abs().max_element()).fold(0.0, f64::max));
+    polygon.iter().map(|p| frame.to_local(*p / scale)).collect()
+}
+
+/// The reference seed of input line `number`: a function of `(seed, number)` only, so the
+/// output does not depend on how lines are spread over threads.
+fn line_seed(seed: u64, number: u64) -> u64 {
+    splitmix64(seed ^ splitmix64(number))
+}
+
+/// SplitMix64's output function (Steele, Lea and Flood, "Fast Splittable Pseudorandom Number
+/// Generators", OOPSLA 2014).
+fn splitmix64(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+fn reference_error(error: ReferenceError) -> String {
+    let field = match error {
+        ReferenceError::TooFewVertices { .. }
+        | ReferenceError::NonFiniteVertex { .. }
+        | ReferenceError::NonPlanar { .. }
+        | ReferenceError::SelfIntersecting { .. }
+        | ReferenceError::TriangulationFailed { .. } => "field `polygon`: ",
+        ReferenceError::NonFiniteView { .. } | ReferenceError::ViewBelowHorizon { .. } => "field `view`: ",
+        ReferenceError::AlphaOutOfRange { .. } => "field `alpha`: ",
+        ReferenceError::F0OutOfRange { .. } => "field `f0`: ",
+        ReferenceError::ZeroSamples => "--samples: ",
+        _ => "",
+    };
+    format!("{field}the reference rejects this query: {error}")
 }

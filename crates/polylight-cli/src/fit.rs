@@ -2,7 +2,7 @@
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use polylight::fit::{fit_table, FitOptions};
+use polylight::fit::{FitOptions, fit_table};
 use std::path::PathBuf;
 use std::process::ExitCode;
 

@@ -55,6 +55,12 @@ impl PreparedLight {
             area += triangle_area(t[0], t[1], t[2]);
             cumulative.push(area);
         }
+        // Clipping only removes area.
+        debug_assert!(
+            area <= polygon.area * (1.0 + 1e-9),
+            "clipped area {area} exceeds polygon area {}",
+            polygon.area
+        );
         if !(area > 0.0) {
             return Ok(None);
         }

@@ -13,8 +13,8 @@ pub mod nelder_mead;
 pub mod report;
 pub mod table_fit;
 
-pub use albedo::{lobe_albedo, LobeAlbedo};
-pub use cell::{fit_cell, CellFit, CellFitSettings, LobeParams};
+pub use albedo::{LobeAlbedo, lobe_albedo};
+pub use cell::{CellFit, CellFitSettings, LobeParams, fit_cell};
 pub use lobe_samples::LobeSamples;
 pub use report::{CellReport, FitReport};
-pub use table_fit::{fit_table, FitOptions};
+pub use table_fit::{FitOptions, fit_row, fit_table};

@@ -39,5 +39,5 @@ pub mod table;
 pub use frame::{FrameError, ShadingFrame};
 pub use ltc::Ltc;
 pub use polygon::{Polygon, PolygonError, Sides};
-pub use shade::{shade, Shading, SpecularLobe};
+pub use shade::{Shading, SpecularLobe, shade};
 pub use table::{LtcTable, TableEntry};

@@ -5,7 +5,7 @@
 //! `D(w) = D_o(M^-1 w / |M^-1 w|) |det M^-1| / |M^-1 w|^3`.
 
 use crate::brdf::Lambert;
-use crate::polygon::{transformed_form_factor, Polygon, Sides};
+use crate::polygon::{Polygon, Sides, transformed_form_factor};
 use glam::{DMat3, DVec2, DVec3};
 use std::f64::consts::FRAC_1_PI;
 

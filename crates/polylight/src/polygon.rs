@@ -10,7 +10,7 @@ mod contour;
 mod edge;
 
 pub use clip::clip_to_upper_hemisphere;
-pub use contour::{Contour, CONTOUR_CAPACITY};
+pub use contour::{CONTOUR_CAPACITY, Contour};
 pub use edge::{edge_integral_exact, edge_integral_fast, theta_over_sin_fast};
 
 use glam::{DMat3, DVec3};
@@ -71,10 +71,7 @@ impl Polygon {
             return Err(PolygonError::NotFinite { index, vertex: vertices[index].to_array() });
         }
         let newell = newell_normal(vertices);
-        let diameter = vertices
-            .iter()
-            .flat_map(|a| vertices.iter().map(move |b| a.distance(*b)))
-            .fold(0.0, f64::max);
+        let diameter = vertices.iter().flat_map(|a| vertices.iter().map(move |b| a.distance(*b))).fold(0.0, f64::max);
         // Area below (1e-12 diameter)^2 is indistinguishable from rounding noise.
         if !(newell.length() > 1e-12 * diameter * diameter) {
             return Err(PolygonError::Degenerate);

@@ -1,7 +1,7 @@
 //! Shading one point by one polygonal light with the LTC tables.
 
 use crate::brdf::Ggx;
-use crate::polygon::{form_factor, transformed_form_factor, Polygon, Sides};
+use crate::polygon::{Polygon, Sides, form_factor, transformed_form_factor};
 use crate::table::LtcTable;
 use glam::{DMat3, DVec3};
 
@@ -32,11 +32,8 @@ impl SpecularLobe {
         let entry = table.lookup(roughness as f32, view.z as f32);
         // Rotate about z so the view's azimuth is 0, the frame the table was fitted in.
         let azimuth = DVec3::new(view.x, view.y, 0.0).try_normalize().unwrap_or(DVec3::X);
-        let to_view_frame = DMat3::from_cols(
-            DVec3::new(azimuth.x, -azimuth.y, 0.0),
-            DVec3::new(azimuth.y, azimuth.x, 0.0),
-            DVec3::Z,
-        );
+        let to_view_frame =
+            DMat3::from_cols(DVec3::new(azimuth.x, -azimuth.y, 0.0), DVec3::new(azimuth.y, azimuth.x, 0.0), DVec3::Z);
         Self { m_inv: entry.m_inv_matrix() * to_view_frame, albedo: entry.albedo(f0) }
     }
 

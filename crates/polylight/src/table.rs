@@ -12,7 +12,7 @@
 
 mod format;
 
-pub use format::{TableError, MAGIC, VERSION};
+pub use format::{MAGIC, TableError, VERSION};
 
 use glam::DMat3;
 use std::sync::OnceLock;

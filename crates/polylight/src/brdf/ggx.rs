@@ -32,11 +32,7 @@ impl Ggx {
 
     /// GGX with `alpha` in `[ALPHA_MIN, 1]`, or an error naming the value.
     pub fn try_new(alpha: f64) -> Result<Self, AlphaOutOfRange> {
-        if (Self::ALPHA_MIN..=1.0).contains(&alpha) {
-            Ok(Self { alpha })
-        } else {
-            Err(AlphaOutOfRange(alpha))
-        }
+        if (Self::ALPHA_MIN..=1.0).contains(&alpha) { Ok(Self { alpha }) } else { Err(AlphaOutOfRange(alpha)) }
     }
 
     /// GGX from perceptual roughness (`alpha = roughness^2`, then clamped as in [`Ggx::new`]).

@@ -2,7 +2,7 @@
 
 use super::lobe_samples::{LobeSamples, Power};
 use super::nelder_mead::minimize;
-use super::{lobe_albedo, LobeAlbedo};
+use super::{LobeAlbedo, lobe_albedo};
 use crate::brdf::Ggx;
 use crate::table::TableEntry;
 use glam::{DMat3, DVec3};
@@ -127,12 +127,5 @@ pub fn fit_cell(alpha: f64, cos_theta: f64, start: LobeParams, settings: &CellFi
     let params = params_of(&x);
     let m_inv = params.m(direction).inverse();
     let m_inv = m_inv * (1.0 / m_inv.y_axis.y);
-    CellFit {
-        params,
-        m_inv,
-        albedo,
-        l3_distance: value,
-        l1_distance: samples.distance(m_inv, Power::One),
-        evaluations,
-    }
+    CellFit { params, m_inv, albedo, l3_distance: value, l1_distance: samples.distance(m_inv, Power::One), evaluations }
 }

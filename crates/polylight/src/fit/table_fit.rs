@@ -1,9 +1,9 @@
 //! Fitting a whole table on all cores.
 
-use super::cell::{fit_cell, CellFitSettings, LobeParams};
+use super::cell::{fit_cell, CellFit, CellFitSettings, LobeParams};
 use super::report::{CellReport, FitReport};
 use crate::brdf::Ggx;
-use crate::table::{cell_coords, LtcTable, TableError, SIZE_RANGE};
+use crate::table::{LtcTable, SIZE_RANGE, TableError, cell_coords};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
@@ -38,43 +38,47 @@ pub fn fit_table(
     let start = Instant::now();
     let total = size * size;
     let done = AtomicUsize::new(0);
-    let rows: Vec<Vec<(super::CellFit, CellReport)>> = (0..size)
+    let rows: Vec<Vec<(CellFit, CellReport)>> = (0..size)
         .into_par_iter()
-        .map(|t| {
-            let mut params = LobeParams::COSINE;
-            let mut row = Vec::with_capacity(size);
-            for a in (0..size).rev() {
-                let coords = cell_coords(size, a, t);
-                let alpha = Ggx::from_roughness(coords.roughness).alpha();
-                let fit = fit_cell(alpha, coords.cos_theta, params, &options.cell);
-                params = fit.params;
-                row.push((
-                    fit,
-                    CellReport {
-                        a,
-                        t,
-                        alpha,
-                        cos_theta: coords.cos_theta,
-                        l1_distance: fit.l1_distance,
-                        l3_distance: fit.l3_distance,
-                        evaluations: fit.evaluations,
-                        norm: fit.albedo.norm,
-                    },
-                ));
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-            }
-            row.reverse();
-            row
-        })
+        .map(|t| fit_row(size, t, &options.cell, &|| progress(done.fetch_add(1, Ordering::Relaxed) + 1, total)))
         .collect();
     let (fits, cells): (Vec<_>, Vec<_>) = rows.into_iter().flatten().unzip();
-    let entries = fits.iter().map(super::CellFit::entry).collect();
+    let entries = fits.iter().map(CellFit::entry).collect();
     let table = LtcTable::new(size, entries, provenance)?;
-    let report = FitReport {
-        size,
-        cells,
-        threads: rayon::current_num_threads(),
-        wall_seconds: start.elapsed().as_secs_f64(),
-    };
+    let report =
+        FitReport { size, cells, threads: rayon::current_num_threads(), wall_seconds: start.elapsed().as_secs_f64() };
     Ok((table, report))
+}
+
+/// Fits view row `t` of a `size`-cell table, from the roughest cell down, each cell starting
+/// from its rougher neighbour's parameters. Returns the row in `a` order; `cell_done` is called
+/// after each cell.
+pub fn fit_row(
+    size: usize,
+    t: usize,
+    settings: &CellFitSettings,
+    cell_done: &(dyn Fn() + Sync),
+) -> Vec<(CellFit, CellReport)> {
+    let mut params = LobeParams::COSINE;
+    let mut row = Vec::with_capacity(size);
+    for a in (0..size).rev() {
+        let coords = cell_coords(size, a, t);
+        let alpha = Ggx::from_roughness(coords.roughness).alpha();
+        let fit = fit_cell(alpha, coords.cos_theta, params, settings);
+        params = fit.params;
+        let report = CellReport {
+            a,
+            t,
+            alpha,
+            cos_theta: coords.cos_theta,
+            l1_distance: fit.l1_distance,
+            l3_distance: fit.l3_distance,
+            evaluations: fit.evaluations,
+            norm: fit.albedo.norm,
+        };
+        row.push((fit, report));
+        cell_done();
+    }
+    row.reverse();
+    row
 }

@@ -14,7 +14,7 @@
 //! | 40 | UTF-8 | provenance |
 //! | .. | f32 | `size * size * 6` values, cell `a + t * size`, channel fastest |
 
-use super::{LtcTable, CHANNELS, COS_THETA_MIN, SIZE_RANGE};
+use super::{CHANNELS, COS_THETA_MIN, LtcTable, SIZE_RANGE};
 use crate::brdf::Ggx;
 use std::path::Path;
 
@@ -163,9 +163,8 @@ impl LtcTable {
             return Err(TableError::Checksum { expected: crc, found });
         }
         let provenance_end = HEADER_LEN + provenance_len;
-        let provenance = std::str::from_utf8(&bytes[HEADER_LEN..provenance_end])
-            .map_err(|_| TableError::Provenance)?
-            .to_owned();
+        let provenance =
+            std::str::from_utf8(&bytes[HEADER_LEN..provenance_end]).map_err(|_| TableError::Provenance)?.to_owned();
         let cells: Vec<[f32; CHANNELS]> = bytes[provenance_end..]
             .chunks_exact(CHANNELS * 4)
             .map(|chunk| {
@@ -178,12 +177,14 @@ impl LtcTable {
 
     /// Reads a `.pltc` file.
     pub fn read(path: &Path) -> Result<Self, TableError> {
-        let bytes = std::fs::read(path).map_err(|source| TableError::Io { path: path.display().to_string(), source })?;
+        let bytes =
+            std::fs::read(path).map_err(|source| TableError::Io { path: path.display().to_string(), source })?;
         Self::from_bytes(&bytes)
     }
 
     /// Writes a `.pltc` file.
     pub fn write(&self, path: &Path) -> Result<(), TableError> {
-        std::fs::write(path, self.to_bytes()).map_err(|source| TableError::Io { path: path.display().to_string(), source })
+        std::fs::write(path, self.to_bytes())
+            .map_err(|source| TableError::Io { path: path.display().to_string(), source })
     }
 }

@@ -1,0 +1,22 @@
+//! # polylight-validation
+//!
+//! Cross-crate checks of polylight's LTC shading against the independent Monte Carlo and
+//! quadrature ground truth of `polylight-reference`. The core crate and the ground-truth crate
+//! stay independent of each other; only this crate (not published) sees both.
+//!
+//! - [`published`]: the authors' published 64x64 GGX table, loaded from a path for
+//!   cross-checks only (never shipped).
+//! - [`configs`]: a broad, seeded, deterministic set of shading configurations.
+//! - [`accuracy`]: relative error of LTC specular by roughness and view bucket, for our table
+//!   and the published one side by side, and polylight's diffuse against quadrature.
+//!
+//! Conventions are polylight's (see its crate docs): local frame with normal +z, view in the
+//! xz-plane, GGX `alpha = roughness^2`, lights of unit radiance.
+
+pub mod accuracy;
+pub mod configs;
+pub mod published;
+
+pub use accuracy::{AccuracyReport, BucketRow, ConfigOutcome, ErrorStats, Status, run_accuracy};
+pub use configs::{Config, Placement, generate_configs};
+pub use published::{PublishedTableError, load_published_table, published_table_path};
