@@ -4,7 +4,6 @@ mod query;
 
 use anyhow::{Context, Result};
 use glam::DVec3;
-use polylight::brdf::Ggx;
 use polylight::{FrameError, LtcTable, Polygon, ShadingFrame, Sides};
 use polylight_reference::ReferenceError;
 use query::Query;
@@ -12,6 +11,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 use serde_json::Value;
 use std::io::{self, BufRead, BufWriter, Write};
+use std::panic::{self, AssertUnwindSafe};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -155,19 +155,17 @@ struct Failure<'a> {
 }
 
 impl Evaluator<'_> {
-    /// The answer to input line `number` (1-based), None for a blank line.
+    /// The answer to input line `number` (1-based), None for a blank line. Total: a panic in
+    /// the libraries becomes an error line rather than taking the other lines down with it.
     fn answer(&self, number: u64, bytes: &[u8]) -> Option<Answer> {
         let bytes = bytes.strip_suffix(b"\n").unwrap_or(bytes);
         let bytes = bytes.strip_suffix(b"\r").unwrap_or(bytes);
-        let (id, result) = match std::str::from_utf8(bytes) {
-            Ok(line) if line.trim().is_empty() => return None,
-            Ok(line) => {
-                let (id, query) = query::parse(line);
-                (id, query.and_then(|q| self.evaluate(number, &q)))
-            }
-            Err(error) => (
+        let (id, result) = match panic::catch_unwind(AssertUnwindSafe(|| self.respond(number, bytes))) {
+            Ok(Some(response)) => response,
+            Ok(None) => return None,
+            Err(_) => (
                 query::recover_id(&String::from_utf8_lossy(bytes)),
-                Err(format!("line is not valid UTF-8 (byte {})", error.valid_up_to())),
+                Err("internal error: evaluating this line panicked; please report it".into()),
             ),
         };
         let json = match &result {
@@ -180,8 +178,23 @@ impl Evaluator<'_> {
             Err(message) => serde_json::to_string(&Failure { id: &id, error: message }),
         };
         // Serialising a `Value` and finite floats cannot fail; stay total anyway.
-        let json = json.unwrap_or_else(|e| format!(r#"{{"id":null,"error":"cannot write the answer: {e}"}}"#));
+        let json = json.unwrap_or_else(|_| r#"{"id":null,"error":"internal error: cannot write the answer"}"#.into());
         Some(Answer { json, ok: result.is_ok() })
+    }
+
+    /// The id and outcome of one line, None for a blank line.
+    fn respond(&self, number: u64, bytes: &[u8]) -> Option<(Value, Result<Numbers, String>)> {
+        match std::str::from_utf8(bytes) {
+            Ok(line) if line.trim().is_empty() => None,
+            Ok(line) => {
+                let (id, query) = query::parse(line);
+                Some((id, query.and_then(|q| self.evaluate(number, &q))))
+            }
+            Err(error) => Some((
+                query::recover_id(&String::from_utf8_lossy(bytes)),
+                Err(format!("line is not valid UTF-8 (invalid byte at offset {})", error.valid_up_to())),
+            )),
+        }
     }
 
     /// Shades one query: world space to the shading frame, core validation, LTC, reference.
@@ -195,7 +208,7 @@ impl Evaluator<'_> {
             return Err(format!("field `polygon`: vertex {i} is at the shading point (0, 0, 0)"));
         }
         let polygon = Polygon::new(&local).map_err(|e| format!("field `polygon`: {e}"))?;
-        let alpha = Ggx::try_new(query.alpha).map_err(|e| format!("field `alpha`: {e}"))?.alpha();
+        let alpha = query.alpha;
         let sides = if query.two_sided { Sides::Two } else { Sides::One };
         let view = frame.local_view();
         let shading = polylight::shade(self.table, alpha, query.f0, view, &polygon, sides);

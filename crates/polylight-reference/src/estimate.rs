@@ -17,10 +17,7 @@ pub struct Estimate {
 
 impl Estimate {
     /// The exact zero estimate (no contribution, no uncertainty).
-    pub const ZERO: Estimate = Estimate {
-        mean: 0.0,
-        stderr: 0.0,
-    };
+    pub const ZERO: Estimate = Estimate { mean: 0.0, stderr: 0.0 };
 }
 
 /// Welford's online mean/variance accumulator (numerically stable; Welford
@@ -50,16 +47,10 @@ impl Accumulator {
     pub(crate) fn estimate(&self) -> Estimate {
         match self.n {
             0 => Estimate::ZERO,
-            1 => Estimate {
-                mean: self.mean,
-                stderr: if self.mean == 0.0 { 0.0 } else { f64::INFINITY },
-            },
+            1 => Estimate { mean: self.mean, stderr: if self.mean == 0.0 { 0.0 } else { f64::INFINITY } },
             n => {
                 let var = (self.m2 / (n - 1) as f64).max(0.0);
-                Estimate {
-                    mean: self.mean,
-                    stderr: (var / n as f64).sqrt(),
-                }
+                Estimate { mean: self.mean, stderr: (var / n as f64).sqrt() }
             }
         }
     }

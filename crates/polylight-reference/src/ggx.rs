@@ -143,11 +143,7 @@ pub fn sample_vndf(alpha: f64, v: DVec3, u1: f64, u2: f64) -> DVec3 {
     let hh = c + vh;
     let h = DVec3::new(alpha * hh.x, alpha * hh.y, hh.z.max(0.0));
     let len = h.length();
-    if len > 0.0 && len.is_finite() {
-        h / len
-    } else {
-        DVec3::Z
-    }
+    if len > 0.0 && len.is_finite() { h / len } else { DVec3::Z }
 }
 
 /// Mirror reflection of `v` about the unit normal `h`: `2 (V.H) H - V`.
@@ -179,10 +175,7 @@ mod tests {
                 let k = m.z * m.z * (a2 - 1.0) + 1.0;
                 let textbook = a2 / (PI * k * k);
                 let ours = ndf(alpha, m);
-                assert!(
-                    (ours - textbook).abs() <= 1e-12 * textbook,
-                    "alpha {alpha} theta {t}: {ours} vs {textbook}"
-                );
+                assert!((ours - textbook).abs() <= 1e-12 * textbook, "alpha {alpha} theta {t}: {ours} vs {textbook}");
                 // Scale invariance for non-normalised m.
                 let scaled = ndf(alpha, 3.7 * m);
                 assert!((scaled - ours).abs() <= 1e-12 * ours);

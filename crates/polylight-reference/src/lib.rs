@@ -62,8 +62,5 @@ pub struct Reference {
 /// technique. Seeded and deterministic: equal to
 /// `(specular_mis(query, samples, seed), diffuse_mis(query, samples, seed))`.
 pub fn reference(query: &Query, samples: u32, seed: u64) -> Result<Reference, ReferenceError> {
-    Ok(Reference {
-        specular: specular_mis(query, samples, seed)?,
-        diffuse: diffuse_mis(query, samples, seed)?,
-    })
+    Ok(Reference { specular: specular_mis(query, samples, seed)?, diffuse: diffuse_mis(query, samples, seed)? })
 }

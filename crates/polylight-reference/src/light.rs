@@ -36,11 +36,7 @@ impl PreparedLight {
         let Some(polygon) = PlanarPolygon::new(vertices)? else {
             return Ok(None);
         };
-        let lit = if two_sided {
-            polygon.offset != 0.0
-        } else {
-            polygon.offset < 0.0
-        };
+        let lit = if two_sided { polygon.offset != 0.0 } else { polygon.offset < 0.0 };
         if !lit {
             return Ok(None);
         }
@@ -56,22 +52,12 @@ impl PreparedLight {
             cumulative.push(area);
         }
         // Clipping only removes area.
-        debug_assert!(
-            area <= polygon.area * (1.0 + 1e-9),
-            "clipped area {area} exceeds polygon area {}",
-            polygon.area
-        );
-        if !(area > 0.0) {
+        debug_assert!(area <= polygon.area * (1.0 + 1e-9), "clipped area {area} exceeds polygon area {}", polygon.area);
+        if area.is_nan() || area <= 0.0 {
             return Ok(None);
         }
         let height = polygon.offset.abs();
-        Ok(Some(PreparedLight {
-            polygon,
-            triangles,
-            cumulative,
-            area,
-            height,
-        }))
+        Ok(Some(PreparedLight { polygon, triangles, cumulative, area, height }))
     }
 
     /// Uniform area sampling of the clipped polygon: a triangle chosen with
@@ -85,10 +71,7 @@ impl PreparedLight {
     /// plane).
     pub(crate) fn sample(&self, u0: f64, u1: f64, u2: f64) -> (DVec3, f64) {
         let x = u0 * self.area;
-        let k = self
-            .cumulative
-            .partition_point(|&c| c <= x)
-            .min(self.triangles.len() - 1);
+        let k = self.cumulative.partition_point(|&c| c <= x).min(self.triangles.len() - 1);
         let [a, b, c] = self.triangles[k];
         let s = u1.sqrt();
         let p = a * (1.0 - s) + b * (s * (1.0 - u2)) + c * (s * u2);
@@ -100,7 +83,7 @@ impl PreparedLight {
     /// `Some(pdf)` if the ray from the origin along `l` hits the clipped
     /// polygon (i.e. hits the polygon with `l.z > 0`), `None` otherwise.
     pub(crate) fn pdf(&self, l: DVec3) -> Option<f64> {
-        if !(l.z > 0.0) {
+        if l.z.is_nan() || l.z <= 0.0 {
             return None;
         }
         let t = self.polygon.intersect(l)?;

@@ -80,13 +80,10 @@ impl PlanarPolygon {
         }
         let center = verts.iter().copied().sum::<DVec3>() / verts.len() as f64;
         let newell = newell_normal(&verts, center);
-        let extent = verts
-            .iter()
-            .map(|&v| (v - center).length())
-            .fold(0.0, f64::max);
+        let extent = verts.iter().map(|&v| (v - center).length()).fold(0.0, f64::max);
         let nlen = newell.length();
         // Area below ~1e-14 of extent^2 is numerically indistinguishable from 0.
-        if !(nlen > 1e-14 * extent * extent) {
+        if nlen.is_nan() || nlen <= 1e-14 * extent * extent {
             return Ok(None);
         }
         let normal = newell / nlen;
@@ -99,11 +96,7 @@ impl PlanarPolygon {
             .map(|(i, &v)| (i, normal.dot(v - center).abs()))
             .fold((0, 0.0), |best, cur| if cur.1 > best.1 { cur } else { best });
         if distance > tolerance {
-            return Err(ReferenceError::NonPlanar {
-                index,
-                distance,
-                tolerance,
-            });
+            return Err(ReferenceError::NonPlanar { index, distance, tolerance });
         }
 
         let u = normal.any_orthonormal_vector();
@@ -116,7 +109,7 @@ impl PlanarPolygon {
             })
             .collect();
         let signed = signed_area_2d(&points);
-        if !(signed > 0.0) {
+        if signed.is_nan() || signed <= 0.0 {
             // Cannot happen for a Newell normal of a planar polygon, except
             // through rounding on degenerate input.
             return Ok(None);
@@ -169,14 +162,10 @@ impl PlanarPolygon {
             return None;
         }
         let t = self.offset / denom;
-        if !(t > 0.0) || !t.is_finite() {
+        if !t.is_finite() || t <= 0.0 {
             return None;
         }
-        if self.contains(self.to_plane(t * dir)) {
-            Some(t)
-        } else {
-            None
-        }
+        if self.contains(self.to_plane(t * dir)) { Some(t) } else { None }
     }
 
     /// Ear-clipping triangulation (Meisters 1975, "Polygons have ears";
@@ -214,10 +203,7 @@ fn check_simple(points: &[DVec2]) -> Result<(), ReferenceError> {
             let d3 = orient(c, d, a);
             let d4 = orient(c, d, b);
             if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
-                return Err(ReferenceError::SelfIntersecting {
-                    first: i,
-                    second: j,
-                });
+                return Err(ReferenceError::SelfIntersecting { first: i, second: j });
             }
         }
     }
@@ -226,10 +212,7 @@ fn check_simple(points: &[DVec2]) -> Result<(), ReferenceError> {
 
 /// Ear clipping of a counter-clockwise simple 2D polygon.
 fn ear_clip(points: &[DVec2]) -> Result<Vec<[usize; 3]>, ReferenceError> {
-    let scale = points
-        .iter()
-        .map(|p| p.x.abs().max(p.y.abs()))
-        .fold(0.0, f64::max);
+    let scale = points.iter().map(|p| p.x.abs().max(p.y.abs())).fold(0.0, f64::max);
     // Corners with |orient| below this are treated as collinear.
     let flat = 1e-14 * scale * scale;
     let mut idx: Vec<usize> = (0..points.len()).collect();
@@ -318,17 +301,10 @@ mod tests {
 
     fn l_shape() -> Vec<DVec3> {
         // L-shaped hexagon in the plane z = 1, counter-clockwise seen from +z.
-        [
-            (0.0, 0.0),
-            (2.0, 0.0),
-            (2.0, 1.0),
-            (1.0, 1.0),
-            (1.0, 2.0),
-            (0.0, 2.0),
-        ]
-        .iter()
-        .map(|&(x, y)| DVec3::new(x, y, 1.0))
-        .collect()
+        [(0.0, 0.0), (2.0, 0.0), (2.0, 1.0), (1.0, 1.0), (1.0, 2.0), (0.0, 2.0)]
+            .iter()
+            .map(|&(x, y)| DVec3::new(x, y, 1.0))
+            .collect()
     }
 
     #[test]
@@ -344,10 +320,7 @@ mod tests {
         let poly = PlanarPolygon::new(&l_shape()).unwrap().unwrap();
         let tris = poly.triangulate().unwrap();
         assert_eq!(tris.len(), 4);
-        let sum: f64 = tris
-            .iter()
-            .map(|t| 0.5 * orient(poly.points[t[0]], poly.points[t[1]], poly.points[t[2]]))
-            .sum();
+        let sum: f64 = tris.iter().map(|t| 0.5 * orient(poly.points[t[0]], poly.points[t[1]], poly.points[t[2]])).sum();
         assert!((sum - poly.area).abs() < 1e-13, "{sum} vs {}", poly.area);
         // Every triangle centroid lies inside the polygon.
         for t in &tris {
@@ -383,10 +356,7 @@ mod tests {
         let mut bow2 = bow;
         bow2[1] = DVec3::new(2.0, 2.0, 1.0);
         bow2[2] = DVec3::new(2.0, 0.0, 1.0);
-        assert!(matches!(
-            PlanarPolygon::new(&bow2),
-            Err(ReferenceError::SelfIntersecting { .. })
-        ));
+        assert!(matches!(PlanarPolygon::new(&bow2), Err(ReferenceError::SelfIntersecting { .. })));
         assert!(PlanarPolygon::new(&bow).unwrap().is_none());
         let warped = [
             DVec3::new(0.0, 0.0, 1.0),
@@ -394,19 +364,12 @@ mod tests {
             DVec3::new(1.0, 1.0, 1.1),
             DVec3::new(0.0, 1.0, 1.0),
         ];
-        assert!(matches!(
-            PlanarPolygon::new(&warped),
-            Err(ReferenceError::NonPlanar { index: 2, .. })
-        ));
+        assert!(matches!(PlanarPolygon::new(&warped), Err(ReferenceError::NonPlanar { index: 2, .. })));
     }
 
     #[test]
     fn horizon_clipping() {
-        let tri = [
-            DVec3::new(0.0, 0.0, -1.0),
-            DVec3::new(2.0, 0.0, 1.0),
-            DVec3::new(0.0, 2.0, 1.0),
-        ];
+        let tri = [DVec3::new(0.0, 0.0, -1.0), DVec3::new(2.0, 0.0, 1.0), DVec3::new(0.0, 2.0, 1.0)];
         let parts = clip_triangle_above_horizon(tri);
         let area: f64 = parts.iter().map(|t| triangle_area(t[0], t[1], t[2])).sum();
         let full = triangle_area(tri[0], tri[1], tri[2]);
@@ -414,11 +377,7 @@ mod tests {
         // triangle scaled by 1/2 (area 1/4).
         assert!((area - 0.75 * full).abs() < 1e-14, "{area} vs {}", 0.75 * full);
         assert!(parts.iter().flatten().all(|p| p.z >= 0.0));
-        let below = [
-            DVec3::new(0.0, 0.0, -1.0),
-            DVec3::new(1.0, 0.0, -1.0),
-            DVec3::new(0.0, 1.0, 0.0),
-        ];
+        let below = [DVec3::new(0.0, 0.0, -1.0), DVec3::new(1.0, 0.0, -1.0), DVec3::new(0.0, 1.0, 0.0)];
         assert!(clip_triangle_above_horizon(below).is_empty());
     }
 }

@@ -138,11 +138,7 @@ fn compensated_sum(values: impl Iterator<Item = f64>) -> f64 {
 /// with the largest error estimate `|Q_10x10 - Q_7x7|` is split into four
 /// (midpoint subdivision) until the summed estimate is below
 /// `rel_tol * |total|`.
-fn adaptive_triangles(
-    triangles: &[[DVec3; 3]],
-    f: impl Fn(DVec3) -> f64,
-    rel_tol: f64,
-) -> Result<f64, ReferenceError> {
+fn adaptive_triangles(triangles: &[[DVec3; 3]], f: impl Fn(DVec3) -> f64, rel_tol: f64) -> Result<f64, ReferenceError> {
     let hi = TriangleRule::new(10);
     let lo = TriangleRule::new(7);
     let eval = |tri: [DVec3; 3]| {
@@ -227,11 +223,7 @@ mod tests {
 
     #[test]
     fn triangle_rule_integrates_monomials() {
-        let tri = [
-            DVec3::new(0.0, 0.0, 0.0),
-            DVec3::new(1.0, 0.0, 0.0),
-            DVec3::new(0.0, 1.0, 0.0),
-        ];
+        let tri = [DVec3::new(0.0, 0.0, 0.0), DVec3::new(1.0, 0.0, 0.0), DVec3::new(0.0, 1.0, 0.0)];
         let rule = TriangleRule::new(7);
         // \int_T x^2 y dA = 2! 1! / 5! = 1/60 on the unit right triangle.
         let q = rule.integrate(&tri, &|p: DVec3| p.x * p.x * p.y);

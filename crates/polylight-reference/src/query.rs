@@ -31,9 +31,7 @@ pub struct Query {
 /// Validates a vertex list (count, finiteness).
 pub(crate) fn check_vertices(vertices: &[DVec3]) -> Result<(), ReferenceError> {
     if vertices.len() < 3 {
-        return Err(ReferenceError::TooFewVertices {
-            count: vertices.len(),
-        });
+        return Err(ReferenceError::TooFewVertices { count: vertices.len() });
     }
     if let Some((index, &vertex)) = vertices.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         return Err(ReferenceError::NonFiniteVertex { index, vertex });
@@ -46,7 +44,7 @@ pub(crate) fn check_brdf(alpha: f64, view: DVec3, f0: f64, samples: u32) -> Resu
     if !view.is_finite() {
         return Err(ReferenceError::NonFiniteView { view });
     }
-    if !(view.z > 0.0) {
+    if view.z <= 0.0 {
         return Err(ReferenceError::ViewBelowHorizon { view });
     }
     if !(ALPHA_MIN..=ALPHA_MAX).contains(&alpha) {
@@ -79,10 +77,5 @@ pub(crate) fn prepare(query: &Query, samples: u32) -> Result<Prepared, Reference
     check_vertices(&query.vertices)?;
     let view = check_brdf(query.alpha, query.view, query.f0, samples)?;
     let light = PreparedLight::new(&query.vertices, query.two_sided)?;
-    Ok(Prepared {
-        view,
-        alpha: query.alpha,
-        f0: query.f0,
-        light,
-    })
+    Ok(Prepared { view, alpha: query.alpha, f0: query.f0, light })
 }

@@ -24,7 +24,7 @@ use rand_pcg::Pcg64;
 
 /// Specular integrand `f cos F` for a direction `l` (zero below the horizon).
 fn integrand(alpha: f64, f0: f64, v: DVec3, l: DVec3) -> f64 {
-    if !(l.z > 0.0) {
+    if l.z.is_nan() || l.z <= 0.0 {
         return 0.0;
     }
     let h = (v + l).normalize();
@@ -130,7 +130,13 @@ pub fn specular_mis(query: &Query, samples: u32, seed: u64) -> Result<Estimate, 
 /// Directional albedo `\int_{H^2} f(V, L) cos(theta_L) F(V.H) dL` by VNDF
 /// sampling (weight `F G2 / G1`, \[Heitz18, Sec. 1\]); lies in `(0, 1]` for
 /// `f0 = 1`. For white-furnace checks.
-pub fn directional_albedo(alpha: f64, view: DVec3, f0: f64, samples: u32, seed: u64) -> Result<Estimate, crate::ReferenceError> {
+pub fn directional_albedo(
+    alpha: f64,
+    view: DVec3,
+    f0: f64,
+    samples: u32,
+    seed: u64,
+) -> Result<Estimate, crate::ReferenceError> {
     let v = check_brdf(alpha, view, f0, samples)?;
     let mut rng = Pcg64::seed_from_u64(seed);
     let mut acc = Accumulator::default();

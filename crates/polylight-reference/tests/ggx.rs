@@ -19,7 +19,7 @@ fn incomplete_gamma_known_values() {
     // Q(1, x) = exp(-x); chi-square with 2 dof: exp(-x/2).
     for &x in &[0.1, 1.0, 5.0, 30.0] {
         let q = gamma_q(1.0, x);
-        assert!((q - (-x as f64).exp()).abs() < 1e-14, "Q(1,{x}) = {q}");
+        assert!((q - (-x).exp()).abs() < 1e-14, "Q(1,{x}) = {q}");
     }
     // Tabulated chi-square critical values (upper tail).
     let table = [
@@ -56,12 +56,7 @@ fn vndf_densities_integrate_to_one() {
         // Visible normals, in (mu_h, phi_h); max(0, V.H) has a kink at
         // cos(phi) = -mu v.z / (sin(theta_h) v.x), passed as break points.
         let h_total = integrate(
-            |mu| {
-                let s = (1.0 - mu * mu).max(0.0).sqrt();
-                let c = -mu * v.z / (s * v.x);
-                let kinks: Vec<f64> = if c.abs() < 1.0 { vec![c.acos(), 2.0 * PI - c.acos()] } else { vec![] };
-                integrate(|phi| ggx::vndf_pdf(alpha, v, dir(mu, phi)), 0.0, 2.0 * PI, 1e-12, &kinks)
-            },
+            |mu| integrate(|phi| ggx::vndf_pdf(alpha, v, dir(mu, phi)), 0.0, 2.0 * PI, 1e-12, &terminator(v, mu)),
             0.0,
             1.0,
             1e-11,
@@ -90,27 +85,45 @@ fn vndf_densities_integrate_to_one() {
     }
 }
 
-/// Expected cell probabilities by 2D Gauss–Legendre over each cell.
-fn cell_probabilities(mu_edges: &[f64], n_phi: usize, pdf: impl Fn(DVec3) -> f64) -> Vec<f64> {
-    let (x, w) = polylight_reference::quadrature::gauss_legendre(16);
+/// Expected cell probabilities by nested adaptive quadrature over each
+/// cell; `kinks(mu)` lists the azimuths where the pdf has a kink at cosine
+/// `mu`, `mu_kinks(phi0, phi1)` the cosines where a kink crosses the
+/// cell's azimuth edges (so that thin visible slivers are not missed).
+fn cell_probabilities(
+    mu_edges: &[f64],
+    n_phi: usize,
+    pdf: impl Fn(DVec3) -> f64,
+    kinks: impl Fn(f64) -> Vec<f64>,
+    mu_kinks: impl Fn(f64, f64) -> Vec<f64>,
+) -> Vec<f64> {
     let mut probs = Vec::with_capacity((mu_edges.len() - 1) * n_phi);
     for m in mu_edges.windows(2) {
-        let (m0, m1) = (m[0], m[1]);
         for j in 0..n_phi {
             let p0 = 2.0 * PI * j as f64 / n_phi as f64;
             let p1 = 2.0 * PI * (j + 1) as f64 / n_phi as f64;
-            let mut s = 0.0;
-            for a in 0..16 {
-                let mu = 0.5 * (m0 + m1) + 0.5 * (m1 - m0) * x[a];
-                for b in 0..16 {
-                    let phi = 0.5 * (p0 + p1) + 0.5 * (p1 - p0) * x[b];
-                    s += w[a] * w[b] * pdf(dir(mu, phi));
-                }
-            }
-            probs.push(s * 0.25 * (m1 - m0) * (p1 - p0));
+            let inner = |mu: f64| integrate(|phi| pdf(dir(mu, phi)), p0, p1, 1e-9, &kinks(mu));
+            probs.push(integrate(inner, m[0], m[1], 1e-9, &mu_kinks(p0, p1)));
         }
     }
     probs
+}
+
+/// Cosines of the terminator V.H = 0 at the azimuths `phis`.
+fn terminator_mu(v: DVec3, phis: &[f64]) -> Vec<f64> {
+    phis.iter()
+        .filter_map(|&phi| {
+            let c = v.x * phi.cos();
+            // s cos(phi) v.x + mu v.z = 0  =>  tan(theta) = -v.z / (v.x cos(phi)).
+            (c < 0.0).then(|| (-v.z / c).atan().cos())
+        })
+        .collect()
+}
+
+/// Azimuths where max(0, V.H) has its kink, for H at cosine `mu`.
+fn terminator(v: DVec3, mu: f64) -> Vec<f64> {
+    let s = (1.0 - mu * mu).max(0.0).sqrt();
+    let c = -mu * v.z / (s * v.x);
+    if c.abs() < 1.0 { vec![c.acos(), 2.0 * PI - c.acos()] } else { vec![] }
 }
 
 fn cell_of(mu_edges: &[f64], n_phi: usize, d: DVec3) -> Option<usize> {
@@ -156,8 +169,14 @@ fn vndf_sampler_chi_square() {
         l_edges.sort_by(f64::total_cmp);
         l_edges.dedup_by(|a, b| (*a - *b).abs() < 1e-3);
         let n_phi = 32;
-        let ph = cell_probabilities(&h_edges, n_phi, |h| ggx::vndf_pdf(alpha, v, h));
-        let pl = cell_probabilities(&l_edges, n_phi, |l| ggx::reflected_pdf(alpha, v, l));
+        let ph = cell_probabilities(
+            &h_edges,
+            n_phi,
+            |h| ggx::vndf_pdf(alpha, v, h),
+            |mu| terminator(v, mu),
+            |p0, p1| terminator_mu(v, &[p0, p1]),
+        );
+        let pl = cell_probabilities(&l_edges, n_phi, |l| ggx::reflected_pdf(alpha, v, l), |_| vec![], |_, _| vec![]);
         let mut oh = vec![0.0; ph.len()];
         let mut ol = vec![0.0; pl.len()];
         let mut rng = Pcg64::seed_from_u64(1000 + k as u64);
@@ -174,13 +193,18 @@ fn vndf_sampler_chi_square() {
         }
         for (what, obs, probs) in [("H", &oh, &ph), ("L", &ol, &pl)] {
             let total_p: f64 = probs.iter().sum();
-            assert!((total_p - 1.0).abs() < 1e-4, "{what} alpha {alpha} view {deg}: cell probabilities sum to {total_p}");
+            assert!(
+                (total_p - 1.0).abs() < 1e-7,
+                "{what} alpha {alpha} view {deg}: cell probabilities sum to {total_p}"
+            );
             let expected: Vec<f64> = probs.iter().map(|p| p * N as f64).collect();
             match chi2_test(obs, &expected) {
                 Ok((stat, dof, p)) => {
                     println!("{what} alpha {alpha} view {deg}: chi2 {stat:.1} dof {dof} p {p:.4}");
                     if p < level {
-                        failures.push(format!("{what} alpha {alpha} view {deg}: chi2 {stat:.1}, dof {dof}, p {p:.3e} < {level:.3e}"));
+                        failures.push(format!(
+                            "{what} alpha {alpha} view {deg}: chi2 {stat:.1}, dof {dof}, p {p:.3e} < {level:.3e}"
+                        ));
                     }
                 }
                 Err(e) => failures.push(format!("{what} alpha {alpha} view {deg}: {e}")),
@@ -198,7 +222,13 @@ fn chi_square_rejects_a_wrong_sampler() {
     let (alpha, v) = (0.3, view_deg(45.0));
     let edges: Vec<f64> = (0..=20).map(|i| i as f64 / 20.0).collect();
     let n_phi = 16;
-    let probs = cell_probabilities(&edges, n_phi, |h| ggx::vndf_pdf(alpha, v, h));
+    let probs = cell_probabilities(
+        &edges,
+        n_phi,
+        |h| ggx::vndf_pdf(alpha, v, h),
+        |mu| terminator(v, mu),
+        |p0, p1| terminator_mu(v, &[p0, p1]),
+    );
     let expected: Vec<f64> = probs.iter().map(|p| p * N as f64).collect();
     let mut obs = vec![0.0; probs.len()];
     let mut rng = Pcg64::seed_from_u64(7);
@@ -208,4 +238,48 @@ fn chi_square_rejects_a_wrong_sampler() {
     }
     let (stat, dof, p) = chi2_test(&obs, &expected).unwrap();
     assert!(p < 1e-6, "wrong sampler not rejected: chi2 {stat} dof {dof} p {p}");
+}
+
+/// The lobe, masking and Fresnel agree with the textbook formulas written
+/// out independently here (tan-based Lambda, unnormalised-H-free D).
+#[test]
+fn brdf_matches_textbook_formulas() {
+    let textbook_d = |alpha: f64, m: DVec3| {
+        let a2 = alpha * alpha;
+        let k = m.z * m.z * (a2 - 1.0) + 1.0;
+        a2 / (PI * k * k)
+    };
+    let textbook_lambda = |alpha: f64, w: DVec3| {
+        let t = w.z.acos().tan();
+        (-1.0 + (1.0 + alpha * alpha * t * t).sqrt()) / 2.0
+    };
+    let mut checked = 0;
+    for &alpha in &[0.01, 0.1, 0.5, 1.0] {
+        for &vdeg in &[0.0, 30.0, 70.0, 88.0] {
+            let v = view_deg(vdeg);
+            for &(ldeg, phi) in &[(10.0, 3.0), (45.0, 2.0), (60.0, PI), (85.0, 0.5)] {
+                let lt: f64 = f64::to_radians(ldeg);
+                let l = DVec3::new(lt.sin() * f64::cos(phi), lt.sin() * f64::sin(phi), lt.cos());
+                let h = (v + l).normalize();
+                let g2 = 1.0 / (1.0 + textbook_lambda(alpha, v) + textbook_lambda(alpha, l));
+                let expected = textbook_d(alpha, h) * g2 / (4.0 * v.z);
+                let got = ggx::lobe_cos(alpha, v, l);
+                assert!(
+                    (got - expected).abs() <= 1e-10 * expected,
+                    "alpha {alpha} V {vdeg} L {ldeg}/{phi}: {got} vs {expected}"
+                );
+                let vh: f64 = v.dot(h);
+                let f = 0.04 + 0.96 * (1.0 - vh).powi(5);
+                assert!((ggx::fresnel_schlick(0.04, vh) - f).abs() < 1e-15);
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 64);
+    // Known values: F(V.H = 0.5) = 0.04 + 0.96 / 32 = 0.07; F(1) = f0; F(0) = 1.
+    assert!((ggx::fresnel_schlick(0.04, 0.5) - 0.07).abs() < 1e-15);
+    assert_eq!(ggx::fresnel_schlick(0.25, 1.0), 0.25);
+    assert_eq!(ggx::fresnel_schlick(0.25, 0.0), 1.0);
+    // Lobe is zero below the horizon.
+    assert_eq!(ggx::lobe_cos(0.5, view_deg(30.0), DVec3::new(0.6, 0.0, -0.8)), 0.0);
 }

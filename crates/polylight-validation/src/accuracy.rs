@@ -209,6 +209,8 @@ pub struct BucketRow {
     pub ours: ErrorStats,
     /// Errors of the published table.
     pub published: Option<ErrorStats>,
+    /// Relative standard error of the references in the row: the noise floor of its errors.
+    pub noise: ErrorStats,
 }
 
 impl BucketRow {
@@ -340,7 +342,8 @@ pub fn run_accuracy(
             let errs: Vec<f64> = members.iter().filter_map(|o| o.published_error()).collect();
             ErrorStats::of(&errs)
         });
-        BucketRow { name, alpha, view, ours: ErrorStats::of(&ours), published }
+        let noise: Vec<f64> = members.iter().map(|o| o.reference_rel_stderr()).collect();
+        BucketRow { name, alpha, view, ours: ErrorStats::of(&ours), published, noise: ErrorStats::of(&noise) }
     };
     let all = |_: &ConfigOutcome| true;
     let mut rows = Vec::new();
@@ -521,17 +524,18 @@ impl fmt::Display for AccuracyReport {
         )?;
         writeln!(f, "  time: {:.1} s", self.elapsed.as_secs_f64())?;
         writeln!(f)?;
-        writeln!(f, "relative error |S - ref| / ref (ratio = ours / published; '!' marks a row where ours is worse)")?;
+        writeln!(f, "relative error |S - ref| / ref (ratio = ours / published; '!' marks a row where ours is worse; \
+             med noise = median reference stderr / ref)")?;
         writeln!(
             f,
-            "{:<28} {:>5} | {:>9} {:>9} {:>6} | {:>9} {:>9} {:>6} | {:>9} {:>9}",
-            "bucket", "n", "med ours", "med pub", "ratio", "p90 ours", "p90 pub", "ratio", "max ours", "max pub"
+            "{:<28} {:>5} | {:>9} {:>9} {:>6} | {:>9} {:>9} {:>6} | {:>9} {:>9} | {:>9}",
+            "bucket", "n", "med ours", "med pub", "ratio", "p90 ours", "p90 pub", "ratio", "max ours", "max pub", "med noise"
         )?;
         let placement_rows = self.by_placement.iter().map(|(_, r)| r);
         let coverage_start = 16 + self.by_placement.len();
         for (i, r) in self.rows.iter().chain(placement_rows).chain(&self.by_coverage).enumerate() {
             if [9, 12, 15, 16, coverage_start].contains(&i) {
-                writeln!(f, "{}", "-".repeat(112))?;
+                writeln!(f, "{}", "-".repeat(124))?;
             }
             if i == 16 {
                 writeln!(f, "by placement (informational, not asserted)")?;
@@ -542,7 +546,7 @@ impl fmt::Display for AccuracyReport {
             let (pm, pp, px) = r.published.map_or((f64::NAN, f64::NAN, f64::NAN), |p| (p.median, p.p90, p.max));
             writeln!(
                 f,
-                "{:<28} {:>5} | {:>9} {:>9} {:>6} | {:>9} {:>9} {:>6} | {:>9} {:>9} {}",
+                "{:<28} {:>5} | {:>9} {:>9} {:>6} | {:>9} {:>9} {:>6} | {:>9} {:>9} | {:>9} {}",
                 r.name,
                 r.ours.count,
                 pct(r.ours.median),
@@ -553,6 +557,7 @@ impl fmt::Display for AccuracyReport {
                 ratio(r.ours.p90, pp),
                 pct(r.ours.max),
                 pct(px),
+                pct(r.noise.median),
                 if r.ours_no_worse() { "" } else { "!" }
             )?;
         }

@@ -11,10 +11,10 @@
 //! - lights: quads (rectangles and general convex quads), triangles, and N-gons with 5..=16
 //!   vertices (regular, irregular convex, and irregular star-shaped, often non-convex); one- or
 //!   two-sided (a two-sided light gets a random winding);
-//! - placements ([`Placement`]): near the mirror direction, off the lobe's peak, far in its
-//!   tail, straddling the horizon, tiny (solid angle about 1e-4 sr, near the peak), huge (a ceiling or a wall much
-//!   larger than its distance), and a few that contribute exactly nothing (entirely below the
-//!   horizon, or one-sided and facing away).
+//! - placements ([`Placement`]): near the mirror direction, near the lobe's dominant direction,
+//!   off its peak, far in its tail, straddling the horizon, tiny (solid angle about 1e-4 sr,
+//!   near the peak), huge (a ceiling or a wall much larger than its distance), and a few that
+//!   contribute exactly nothing (entirely below the horizon, or one-sided and facing away).
 //!
 //! Every polygon is planar by construction (vertices `c + r (x u + y v)` on a plane with unit
 //! basis `u, v`), simple (star-shaped about its centre with increasing angles), and one-sided
@@ -40,16 +40,20 @@ pub const VIEW_BUCKETS_DEG: [(f64, f64); 3] = [(0.0, 60.0), (60.0, 80.0), (80.0,
 /// Where a light sits relative to the specular lobe and the horizon.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Placement {
-    /// Centre within about one lobe width (`alpha` radians) of the mirror direction.
+    /// Centre within `alpha` radians of the mirror direction.
     Mirror,
-    /// Centre 1 to 2.5 lobe widths (`2 alpha`, at least 0.05 rad) from the mirror direction.
+    /// Centre within `alpha` radians of the lobe's dominant direction ([`dominant_direction`]:
+    /// the mirror direction bent toward the normal as alpha grows).
+    Peak,
+    /// Centre 1 to 2.5 lobe widths (`2 alpha`, at least 0.05 rad) from the dominant direction.
     OffPeak,
-    /// Centre far in the lobe's tail: 4 lobe widths (at least 0.5 rad) to 0.8 rad more.
+    /// Centre far in the lobe's tail: 4 lobe widths (at least 0.5 rad) from the dominant
+    /// direction, plus up to 0.8 rad.
     Tail,
     /// Centre between 6 degrees below and 10 above the horizon (three in four on the mirror
     /// side); the light is usually cut by it.
     Horizon,
-    /// Solid angle 3e-5 to 3e-4 sr, centre near the mirror direction.
+    /// Solid angle 3e-5 to 3e-4 sr, centre within `alpha / 2` of the dominant direction.
     Tiny,
     /// A ceiling or a wall 3 to 30 times larger than its distance.
     Huge,
@@ -65,6 +69,7 @@ impl Placement {
     pub fn name(self) -> &'static str {
         match self {
             Self::Mirror => "mirror",
+            Self::Peak => "peak",
             Self::OffPeak => "off-peak",
             Self::Tail => "tail",
             Self::Horizon => "horizon",
@@ -182,22 +187,24 @@ pub fn generate_config(index: usize, seed: u64) -> Config {
 
     let (shape_name, outline) = pick_shape(&mut rng);
     let mirror = DVec3::new(-view.x, 0.0, view.z);
+    let dominant = dominant_direction(alpha, view);
     let mut labels = vec![shape_name, placement.name().to_string()];
     let mut vertices = match placement {
-        Placement::Mirror | Placement::BackFacing => {
-            let dir = perturb(mirror, alpha * rng.random::<f64>(), &mut rng);
+        Placement::Mirror | Placement::Peak | Placement::BackFacing => {
+            let centre = if placement == Placement::Peak { dominant } else { mirror };
+            let dir = perturb(centre, alpha * rng.random::<f64>(), &mut rng);
             let rho = log_uniform(&mut rng, 0.05, 0.6);
             place(&outline, dir, rho, &mut rng)
         }
         Placement::OffPeak => {
             let width = lobe_width(alpha);
-            let dir = direction_from_mirror(mirror, |r| (width * (1.0 + 1.5 * r.random::<f64>())).min(1.3), &mut rng);
+            let dir = direction_from(dominant, |r| (width * (1.0 + 1.5 * r.random::<f64>())).min(1.3), &mut rng);
             let rho = log_uniform(&mut rng, 0.05, 0.5);
             place(&outline, dir, rho, &mut rng)
         }
         Placement::Tail => {
             let start = (4.0 * lobe_width(alpha)).max(0.5);
-            let dir = direction_from_mirror(mirror, |r| (start + 0.8 * r.random::<f64>()).min(2.5), &mut rng);
+            let dir = direction_from(dominant, |r| (start + 0.8 * r.random::<f64>()).min(2.5), &mut rng);
             let rho = log_uniform(&mut rng, 0.05, 0.5);
             place(&outline, dir, rho, &mut rng)
         }
@@ -210,7 +217,7 @@ pub fn generate_config(index: usize, seed: u64) -> Config {
             place(&outline, dir, rho, &mut rng)
         }
         Placement::Tiny => {
-            let dir = perturb(mirror, 0.5 * alpha * rng.random::<f64>(), &mut rng);
+            let dir = perturb(dominant, 0.5 * alpha * rng.random::<f64>(), &mut rng);
             let solid_angle = log_uniform(&mut rng, 3e-5, 3e-4);
             labels.push(format!("omega~{solid_angle:.1e}sr"));
             place(&outline, dir, (solid_angle / PI).sqrt(), &mut rng)
@@ -252,11 +259,12 @@ pub fn mix(seed: u64, index: u64) -> u64 {
 fn pick_placement(rng: &mut Pcg64) -> Placement {
     let x = rng.random::<f64>();
     match x {
-        x if x < 0.34 => Placement::Mirror,
-        x if x < 0.54 => Placement::OffPeak,
-        x if x < 0.60 => Placement::Tail,
-        x if x < 0.70 => Placement::Horizon,
-        x if x < 0.82 => Placement::Tiny,
+        x if x < 0.20 => Placement::Mirror,
+        x if x < 0.40 => Placement::Peak,
+        x if x < 0.58 => Placement::OffPeak,
+        x if x < 0.63 => Placement::Tail,
+        x if x < 0.72 => Placement::Horizon,
+        x if x < 0.83 => Placement::Tiny,
         x if x < 0.95 => Placement::Huge,
         x if x < 0.975 => Placement::BelowHorizon,
         _ => Placement::BackFacing,
@@ -291,14 +299,25 @@ fn lobe_width(alpha: f64) -> f64 {
     (2.0 * alpha).max(0.05)
 }
 
-/// A direction at an angle drawn by `angle` from the mirror direction, at least 8 degrees above
-/// the horizon (32 tries, then lifted to 11.5 degrees).
-fn direction_from_mirror(mirror: DVec3, angle: impl Fn(&mut Pcg64) -> f64, rng: &mut Pcg64) -> DVec3 {
+/// The dominant direction of the GGX lobe, approximately: the mirror direction `R` pulled
+/// toward the normal, `normalize(lerp(N, R, s (sqrt(s) + alpha)))` with `s = 1 - alpha`
+/// (Lagarde and de Rousiers, "Moving Frostbite to Physically Based Rendering", SIGGRAPH 2014
+/// course notes, `getSpecularDominantDir`). Only used to place lights.
+#[must_use]
+pub fn dominant_direction(alpha: f64, view: DVec3) -> DVec3 {
+    let mirror = DVec3::new(-view.x, -view.y, view.z);
+    let s = (1.0 - alpha).clamp(0.0, 1.0);
+    DVec3::Z.lerp(mirror, s * (s.sqrt() + alpha)).normalize()
+}
+
+/// A direction at an angle drawn by `angle` from `centre`, at least 8 degrees above the horizon
+/// (32 tries, then lifted to 11.5 degrees).
+fn direction_from(centre: DVec3, angle: impl Fn(&mut Pcg64) -> f64, rng: &mut Pcg64) -> DVec3 {
     let min_z = 8f64.to_radians().sin();
-    let mut dir = mirror;
+    let mut dir = centre;
     for _ in 0..32 {
         let a = angle(rng);
-        dir = perturb(mirror, a, rng);
+        dir = perturb(centre, a, rng);
         if dir.z > min_z {
             return dir;
         }
@@ -446,7 +465,7 @@ mod tests {
             }
             *placements.entry(c.placement).or_insert(0) += 1;
         }
-        assert_eq!(placements.len(), 8, "{placements:?}");
+        assert_eq!(placements.len(), 9, "{placements:?}");
     }
 
     #[test]

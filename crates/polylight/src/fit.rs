@@ -13,7 +13,7 @@ pub mod nelder_mead;
 pub mod report;
 pub mod table_fit;
 
-pub use albedo::{LobeAlbedo, lobe_albedo};
+pub use albedo::{LobeAlbedo, lobe_albedo, lobe_albedo_grid};
 pub use cell::{CellFit, CellFitSettings, LobeParams, fit_cell};
 pub use lobe_samples::LobeSamples;
 pub use report::{CellReport, FitReport};

@@ -34,8 +34,8 @@ impl ShadingFrame {
     /// The frame for surface normal `normal` and direction to the viewer `view` (neither needs
     /// unit length). At normal incidence T1 is any tangent.
     pub fn new(normal: DVec3, view: DVec3) -> Result<Self, FrameError> {
-        let n = normal.try_normalize().filter(|_| normal.is_finite()).ok_or(FrameError::Normal(normal.to_array()))?;
-        let v = view.try_normalize().filter(|_| view.is_finite()).ok_or(FrameError::View(view.to_array()))?;
+        let n = unit(normal).ok_or(FrameError::Normal(normal.to_array()))?;
+        let v = unit(view).ok_or(FrameError::View(view.to_array()))?;
         let cos_theta = n.dot(v);
         if cos_theta <= 0.0 {
             return Err(FrameError::BelowHorizon { view: view.to_array(), cos_theta });
@@ -62,4 +62,13 @@ impl ShadingFrame {
     pub fn cos_theta(&self) -> f64 {
         self.n.dot(self.view)
     }
+}
+
+/// `w / |w|`, dividing by the largest component first so lengths from 1e-300 to 1e300 work.
+fn unit(w: DVec3) -> Option<DVec3> {
+    let largest = w.abs().max_element();
+    if !w.is_finite() || largest == 0.0 {
+        return None;
+    }
+    (w / largest).try_normalize()
 }

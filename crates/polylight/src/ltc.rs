@@ -30,7 +30,7 @@ impl Ltc {
     /// mirror the lobe; scale `M^-1` by -1 to fix that, the distribution is scale invariant).
     pub fn from_m_inv(m_inv: DMat3) -> Result<Self, SingularMatrix> {
         let det = m_inv.determinant();
-        if !(det.is_finite() && det > 0.0) || !m_inv.is_finite() {
+        if !det.is_finite() || det <= 0.0 || !m_inv.is_finite() {
             return Err(SingularMatrix(det));
         }
         Ok(Self { m: m_inv.inverse(), m_inv, det_m_inv: det })

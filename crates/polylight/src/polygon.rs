@@ -40,6 +40,14 @@ pub enum PolygonError {
     /// The vertices span no area (collinear or coincident).
     #[error("polygon is degenerate: its vertices span no area")]
     Degenerate,
+    /// Two non-adjacent edges cross or touch (the polygon is not simple).
+    #[error("polygon is self-intersecting: edge {first} crosses edge {second} (edge i joins vertices i and i+1)")]
+    SelfIntersecting {
+        /// The first edge.
+        first: usize,
+        /// The second edge.
+        second: usize,
+    },
     /// A vertex lies too far from the plane of the others.
     #[error("polygon is not planar: vertex {index} is {distance:.3e} from the plane (tolerance {tolerance:.3e})")]
     NotPlanar {
@@ -61,7 +69,12 @@ pub struct Polygon {
 }
 
 impl Polygon {
-    /// Validates `vertices`: 3..=16 finite points spanning an area and lying in one plane.
+    /// Validates `vertices`: 3..=16 finite points spanning an area, lying in one plane, and
+    /// forming a simple polygon (no two edges cross or touch, convex or not).
+    ///
+    /// The vertices are stored scaled by a power of two (exact) so the largest coordinate is
+    /// in [0.5, 1): every integral here is scale invariant, and this keeps squares and cross
+    /// products of coordinates from 1e-300 to 1e300 away from underflow and overflow.
     pub fn new(vertices: &[DVec3]) -> Result<Self, PolygonError> {
         let len = vertices.len();
         if !(3..=MAX_VERTICES).contains(&len) {
@@ -70,6 +83,18 @@ impl Polygon {
         if let Some(index) = vertices.iter().position(|v| !v.is_finite()) {
             return Err(PolygonError::NotFinite { index, vertex: vertices[index].to_array() });
         }
+        let largest = vertices.iter().map(|v| v.abs().max_element()).fold(0.0, f64::max);
+        if largest == 0.0 {
+            return Err(PolygonError::Degenerate);
+        }
+        let mut stored = [DVec3::ZERO; MAX_VERTICES];
+        let exponent = largest.log2().floor() as i32 + 1;
+        // Two factors, because 2^-exponent alone overflows for subnormal inputs.
+        let (half, rest) = (2f64.powi(-exponent / 2), 2f64.powi(-exponent - (-exponent / 2)));
+        for (s, v) in stored.iter_mut().zip(vertices) {
+            *s = *v * half * rest;
+        }
+        let vertices = &stored[..len];
         let newell = newell_normal(vertices);
         let diameter = vertices.iter().flat_map(|a| vertices.iter().map(move |b| a.distance(*b))).fold(0.0, f64::max);
         // Area below (1e-12 diameter)^2 is indistinguishable from rounding noise.
@@ -85,14 +110,15 @@ impl Polygon {
             .enumerate()
             .fold((0, 0.0), |best, (i, d)| if d > best.1 { (i, d) } else { best });
         if distance > tolerance {
-            return Err(PolygonError::NotPlanar { index, distance, tolerance });
+            return Err(PolygonError::NotPlanar { index, distance: distance / half / rest, tolerance: tolerance / half / rest });
         }
-        let mut stored = [DVec3::ZERO; MAX_VERTICES];
-        stored[..len].copy_from_slice(vertices);
+        if let Some((first, second)) = crossing_edges(vertices, normal) {
+            return Err(PolygonError::SelfIntersecting { first, second });
+        }
         Ok(Self { vertices: stored, len, normal })
     }
 
-    /// The vertices, in the order given.
+    /// The vertices, in the order given, scaled by a power of two (see [`Polygon::new`]).
     #[must_use]
     pub fn vertices(&self) -> &[DVec3] {
         &self.vertices[..self.len]
@@ -114,11 +140,43 @@ impl Polygon {
 }
 
 /// Newell's normal: twice the vector area of the polygon (exact for planar simple polygons,
-/// convex or not).
+/// convex or not), taken about the first vertex to avoid cancellation far from the origin.
 #[must_use]
 pub fn newell_normal(vertices: &[DVec3]) -> DVec3 {
     let n = vertices.len();
-    (0..n).map(|i| vertices[i].cross(vertices[(i + 1) % n])).sum::<DVec3>()
+    let o = vertices[0];
+    (1..n.saturating_sub(1)).map(|i| (vertices[i] - o).cross(vertices[i + 1] - o)).sum::<DVec3>()
+}
+
+/// The first pair of non-adjacent edges (edge `i` joins vertices `i` and `i + 1`) that cross
+/// or touch, in the polygon's plane.
+fn crossing_edges(vertices: &[DVec3], normal: DVec3) -> Option<(usize, usize)> {
+    let u = normal.any_orthonormal_vector();
+    let w = normal.cross(u);
+    let n = vertices.len();
+    let p: Vec<(f64, f64)> = vertices.iter().map(|v| (v.dot(u), v.dot(w))).collect();
+    let orient = |a: (f64, f64), b: (f64, f64), c: (f64, f64)| (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
+    let on_segment = |a: (f64, f64), b: (f64, f64), c: (f64, f64)| {
+        c.0 >= a.0.min(b.0) && c.0 <= a.0.max(b.0) && c.1 >= a.1.min(b.1) && c.1 <= a.1.max(b.1)
+    };
+    for i in 0..n {
+        for j in i + 2..n {
+            if i == 0 && j == n - 1 {
+                continue; // adjacent through the closing edge
+            }
+            let (a, b, c, d) = (p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]);
+            let (o1, o2, o3, o4) = (orient(a, b, c), orient(a, b, d), orient(c, d, a), orient(c, d, b));
+            let proper = (o1 > 0.0) != (o2 > 0.0) && (o3 > 0.0) != (o4 > 0.0) && o1 != 0.0 && o2 != 0.0 && o3 != 0.0 && o4 != 0.0;
+            let touching = (o1 == 0.0 && on_segment(a, b, c))
+                || (o2 == 0.0 && on_segment(a, b, d))
+                || (o3 == 0.0 && on_segment(c, d, a))
+                || (o4 == 0.0 && on_segment(c, d, b));
+            if proper || touching {
+                return Some((i, j));
+            }
+        }
+    }
+    None
 }
 
 /// Which sides of a light emit.

@@ -3,7 +3,7 @@
 use glam::DVec3;
 use polylight::LtcTable;
 use polylight::brdf::Ggx;
-use polylight::fit::{CellFitSettings, FitOptions, fit_row, fit_table, lobe_albedo};
+use polylight::fit::{CellFitSettings, FitOptions, fit_row, fit_table, lobe_albedo, lobe_albedo_grid};
 use polylight::table::cell_coords;
 
 fn view(cos_theta: f64) -> DVec3 {
@@ -70,18 +70,20 @@ fn fit_rejects_sizes_outside_the_range() {
     }
 }
 
-/// The albedo terms at the table's resolution agree with an 8x finer rule: they are converged,
-/// unlike the published 32x32 random estimate (up to 0.066 low at grazing views).
+/// The albedo terms at the table's resolution agree with a 32x finer azimuth and 2x finer polar
+/// rule (converged to 1e-6: the polar direction converges fastest): they are converged,
+/// unlike the published 32x32 random estimate (up to 0.066 low at grazing views). Measured
+/// worst difference 1.9e-4 (alpha 0.05, cos 0.03), below the half-float step (4.9e-4 near 1).
 #[test]
 fn albedo_terms_are_converged() {
     for alpha in [1e-4, 0.01, 0.05, 0.2, 0.5, 1.0] {
         for cos_theta in [1.0, 0.7, 0.3, 0.1, 0.03, 0.01, 1e-3] {
             let ggx = Ggx::new(alpha);
             let coarse = lobe_albedo(ggx, view(cos_theta), CellFitSettings::default().albedo_samples_per_axis);
-            let fine = lobe_albedo(ggx, view(cos_theta), 1024);
+            let fine = lobe_albedo_grid(ggx, view(cos_theta), 4096, 256);
             let dn = (coarse.norm - fine.norm).abs();
             let df = (coarse.fresnel - fine.fresnel).abs();
-            assert!(dn < 3e-4 && df < 3e-4, "alpha {alpha} cos {cos_theta}: norm {} vs {}, fresnel {} vs {}", coarse.norm, fine.norm, coarse.fresnel, fine.fresnel);
+            assert!(dn < 2.5e-4 && df < 2.5e-4, "alpha {alpha} cos {cos_theta}: norm {} vs {}, fresnel {} vs {}", coarse.norm, fine.norm, coarse.fresnel, fine.fresnel);
             assert!(coarse.norm <= 1.0 + 1e-9 && coarse.fresnel <= coarse.norm + 1e-12);
         }
     }

@@ -10,7 +10,6 @@ use common::{
 };
 use glam::{DMat3, DVec2, DVec3};
 use polylight::brdf::{Ggx, schlick_weight};
-use polylight::fit::lobe_albedo;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use std::f64::consts::{FRAC_PI_2, PI, SQRT_2, TAU};
@@ -98,23 +97,53 @@ fn harness_detects_wrong_pdf() {
 
 #[test]
 fn d_hand_values() {
-    // D(z) = 1 / (pi alpha^2); alpha = 1 is uniform, 1 / pi.
-    for alpha in [1e-3, 0.1, 0.5, 1.0] {
+    // D(z) = 1 / (pi alpha^2); alpha = 1 is uniform, 1 / pi. (alpha = 0.5 keeps every step of
+    // D exact; small alphas are the subject of `d_is_accurate_near_a_narrow_peak`.)
+    for alpha in [0.5, 1.0] {
         let got = Ggx::new(alpha).d(DVec3::Z);
         let want = 1.0 / (PI * alpha * alpha);
-        assert!((got - want).abs() <= 1e-15 * want, "alpha {alpha}: D(z) = {got}, want {want}");
+        assert!((got - want).abs() <= 2.0 * f64::EPSILON * want, "alpha {alpha}: D(z) = {got}, want {want}");
     }
     for m in [DVec3::new(0.6, 0.0, 0.8), DVec3::new(0.0, 0.99f64.sqrt(), 0.1), DVec3::new(-0.48, 0.6, 0.64)] {
         let got = Ggx::new(1.0).d(m);
-        assert!((got - 1.0 / PI).abs() < 1e-15, "alpha 1: D({m:?}) = {got}, want 1/pi");
+        assert!((got - 1.0 / PI).abs() <= 2.0 * f64::EPSILON / PI, "alpha 1: D({m:?}) = {got}, want 1/pi");
     }
     // alpha = 0.5 at theta = 60 deg: 0.25 / (pi (0.25 * (0.25 - 1) + 1)^2) = 0.25 / (pi 0.8125^2).
     let got = Ggx::new(0.5).d(DVec3::new(0.75f64.sqrt(), 0.0, 0.5));
     let want = 0.25 / (PI * 0.8125 * 0.8125);
-    assert!((got - want).abs() <= 1e-15 * want, "D = {got}, want {want}");
+    assert!((got - want).abs() <= 4.0 * f64::EPSILON * want, "D = {got}, want {want}");
     // Zero at and below the horizon.
     assert_eq!(Ggx::new(0.5).d(DVec3::X), 0.0);
     assert_eq!(Ggx::new(0.5).d(DVec3::new(0.0, 0.6, -0.8)), 0.0);
+}
+
+/// D near the peak of a narrow lobe, where `D = alpha^2 / (pi t^2)` with
+/// `t = sin^2 theta + alpha^2 cos^2 theta`, computed here without cancellation from the
+/// exact `sin theta` of the unit vector. Written as `1 + m.z^2 (alpha^2 - 1)`, `t` cancels
+/// from 1 down to about alpha^2, which costs a relative error of about `eps / alpha^2` in `t`
+/// (2e-8 at `ALPHA_MIN`): that is a defect of the formula, not of the input.
+#[test]
+fn d_is_accurate_near_a_narrow_peak() {
+    let mut worst: f64 = 0.0;
+    for alpha in [Ggx::ALPHA_MIN, 1e-3, 1e-2] {
+        let g = Ggx::new(alpha);
+        for k in 0..=20 {
+            // theta from 0 to 3 alpha.
+            let theta = 3.0 * alpha * f64::from(k) / 20.0;
+            let (s, c) = theta.sin_cos();
+            let m = DVec3::new(s, 0.0, c);
+            let t = m.x * m.x + alpha * alpha * m.z * m.z;
+            let want = alpha * alpha / (PI * t * t);
+            let got = g.d(m);
+            let err = (got - want).abs() / want;
+            worst = worst.max(err);
+            assert!(
+                err <= 16.0 * f64::EPSILON,
+                "alpha {alpha}, theta {theta:e}: D = {got:.17e}, want {want:.17e} (relative error {err:.1e})"
+            );
+        }
+    }
+    println!("D near the peak: worst relative error {worst:.1e}");
 }
 
 #[test]
@@ -138,7 +167,7 @@ fn lambda_g1_g2_hand_values() {
         ("Lambda(alpha 1e-4, 1 mrad)", Ggx::new(1e-4).lambda(DVec3::new(1e-3, 0.0, 1.0)), 1e-14 / 4.0 * (1.0 - 1e-14 / 4.0)),
     ];
     for (name, got, want) in cases {
-        assert!((got - want).abs() <= 4e-16 * want.abs().max(1e-300), "{name}: got {got:.17e}, want {want:.17e}");
+        assert!((got - want).abs() <= 4.0 * f64::EPSILON * want.abs(), "{name}: got {got:.17e}, want {want:.17e}");
     }
     // At and below the horizon: Lambda infinite, G1 and G2 zero.
     for w in [DVec3::X, DVec3::new(0.6, 0.0, -0.8)] {
@@ -168,16 +197,16 @@ fn alpha_validation_and_clamping() {
 #[test]
 fn eval_cos_hand_value_and_zeroes() {
     // V = L = z: H = z, D = 1 / (pi alpha^2), G2 = 1, so f cos = 1 / (4 pi alpha^2).
-    for alpha in [0.01, 0.2, 1.0] {
+    for alpha in [0.5, 1.0] {
         let got = Ggx::new(alpha).eval_cos(DVec3::Z, DVec3::Z);
         let want = 1.0 / (4.0 * PI * alpha * alpha);
-        assert!((got - want).abs() <= 1e-15 * want, "alpha {alpha}: eval_cos(z, z) = {got}, want {want}");
+        assert!((got - want).abs() <= 2.0 * f64::EPSILON * want, "alpha {alpha}: eval_cos(z, z) = {got}, want {want}");
     }
     // alpha = 1, V at 45 deg, L at 60 deg on the other side: D = 1/pi, G2 = 2 - sqrt 2.
     let (v, l) = (view(45.0), DVec3::new(-(60f64.to_radians().sin()), 0.0, 0.5));
     let got = Ggx::new(1.0).eval_cos(v, l);
     let want = (2.0 - SQRT_2) / (PI * 4.0 * v.z);
-    assert!((got - want).abs() <= 1e-15 * want, "eval_cos = {got}, want {want}");
+    assert!((got - want).abs() <= 8.0 * f64::EPSILON * want, "eval_cos = {got}, want {want}");
     let g = Ggx::new(0.3);
     assert_eq!(g.eval_cos(view(30.0), DVec3::new(0.0, 0.6, -0.8)), 0.0, "L below horizon");
     assert_eq!(g.eval_cos(DVec3::new(0.0, 0.6, -0.8), view(30.0)), 0.0, "V below horizon");
@@ -228,11 +257,10 @@ fn d_projected_area_is_one() {
             let m = DVec3::new(theta.sin(), 0.0, theta.cos());
             sum += w * TAU * g.d(m) * m.z * theta.sin() * dtheta;
         }
-        // D's own rounding: 1 + m.z^2 (alpha^2 - 1) cancels to alpha^2, so D carries a relative
-        // error of about eps / alpha^2 near its peak.
-        let tolerance = 1e-13 + 4.0 * f64::EPSILON / (alpha * alpha);
-        println!("alpha {alpha:7}: ∫ D cos = 1 {:+.2e} (tolerance {tolerance:.1e})", sum - 1.0);
-        assert!((sum - 1.0).abs() <= tolerance, "alpha {alpha}: ∫ D(m) m.z dm = {sum:.15}, want 1 (tolerance {tolerance:e})");
+        // The rule is exact to rounding (the same rule on the exact D gives 1 within 1e-15), so
+        // anything beyond ~1e-13 is an error of D (see `d_is_accurate_near_a_narrow_peak`).
+        println!("alpha {alpha:7}: ∫ D cos = 1 {:+.2e}", sum - 1.0);
+        assert!((sum - 1.0).abs() <= 1e-13, "alpha {alpha}: ∫ D(m) m.z dm = {sum:.16}, want 1 (error {:.1e})", sum - 1.0);
     }
 }
 
@@ -253,17 +281,20 @@ fn visible_phi_max(v: DVec3, theta: f64) -> f64 {
 /// converges to rounding; this checks that Lambda is the Smith function of D.
 #[test]
 fn pdf_wm_integrates_to_one() {
-    let betas = composite(&(0..=32).map(|k| FRAC_PI_2 * f64::from(k) / 32.0).collect::<Vec<_>>(), &gauss_legendre(16));
     let phis = gauss_legendre(48);
+    let rule = gauss_legendre(16);
     for alpha in [1e-3, 0.05, 0.3, 1.0] {
         let g = Ggx::new(alpha);
         for deg in [0.0, 30.0, 45.0, 80.0, 89.0] {
             let v = view(deg);
+            // Panels graded toward the peak at theta = 0, split where V.m = 0 starts to cut
+            // the azimuth range (theta = 90 deg - theta_v).
+            let thetas = composite(
+                &graded_breaks(0.0, FRAC_PI_2, 32, &[(0.0, alpha / 8.0)], &[FRAC_PI_2 - deg.to_radians()]),
+                &rule,
+            );
             let mut sum = 0.0;
-            for &(beta, wb) in &betas {
-                let (sb, cb) = beta.sin_cos();
-                let theta = (alpha * sb).atan2(cb);
-                let dtheta = alpha / (cb * cb + alpha * alpha * sb * sb);
+            for &(theta, wt) in &thetas {
                 let phi_max = visible_phi_max(v, theta);
                 let mut ring = 0.0;
                 for &(x, wp) in &phis {
@@ -271,26 +302,24 @@ fn pdf_wm_integrates_to_one() {
                     let m = DVec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
                     ring += wp * phi_max * g.pdf_wm(v, m);
                 }
-                sum += wb * dtheta * theta.sin() * ring;
+                sum += wt * theta.sin() * ring;
             }
-            let tolerance = 1e-12 + 4.0 * f64::EPSILON / (alpha * alpha);
-            assert!(
-                (sum - 1.0).abs() <= tolerance,
-                "alpha {alpha}, view {deg} deg: ∫ pdf_wm = {sum:.15}, want 1 (tolerance {tolerance:e})"
-            );
+            println!("alpha {alpha:5}, view {deg:2} deg: ∫ pdf_wm = 1 {:+.2e}", sum - 1.0);
+            assert!((sum - 1.0).abs() <= 1e-12, "alpha {alpha}, view {deg} deg: ∫ pdf_wm = {sum:.16}, want 1");
         }
     }
 }
 
 /// Quadrature breakpoints in (theta, phi) of the global frame for the reflected lobe of view
-/// `theta_v`: refined at the specular peak (theta_v, pi), at L = -V (theta = pi - theta_v,
-/// phi = 0, where H = V + L vanishes), and split at `L.z = -V.z` where `D(H)` jumps to 0.
+/// `theta_v`. Both special points are at phi = pi: the specular peak at theta_v (width about
+/// alpha in theta and alpha V.z in phi), and L = -V at theta = pi - theta_v, where H = V + L
+/// vanishes and `pdf_l` depends on the direction of approach (refined down to 1e-6 rad). The
+/// circle `L.z = -V.z` (theta = pi - theta_v too), where `D(H)` jumps to 0, is a panel edge.
 fn lobe_breaks(alpha: f64, theta_v: f64, uniform: usize) -> (Vec<f64>, Vec<f64>) {
     let vz = theta_v.cos();
-    let s_theta = alpha / 4.0;
-    let s_phi = alpha * vz.max(0.05) / 4.0;
-    let thetas = graded_breaks(0.0, PI, uniform, &[(theta_v, s_theta), (PI - theta_v, s_theta)], &[(-vz).acos()]);
-    let phis = graded_breaks(0.0, TAU, 2 * uniform, &[(PI, s_phi), (0.0, s_phi), (TAU, s_phi)], &[]);
+    let (s_theta, s_phi) = (alpha / 4.0, alpha * vz.max(0.05) / 4.0);
+    let thetas = graded_breaks(0.0, PI, uniform, &[(theta_v, s_theta), (PI - theta_v, 1e-6)], &[(-vz).acos()]);
+    let phis = graded_breaks(0.0, TAU, 2 * uniform, &[(PI, s_phi.min(1e-6))], &[]);
     (thetas, phis)
 }
 
@@ -306,47 +335,58 @@ fn pdf_l_integrates_to_one_over_sphere() {
             let (thetas, phis) = lobe_breaks(alpha, deg.to_radians(), 16);
             let sum = integrate_sphere(&DMat3::IDENTITY, &thetas, &phis, 12, |l| g.pdf_l(v, l));
             println!("alpha {alpha:5}, view {deg:2} deg: ∫ pdf_l = 1 {:+.2e}", sum - 1.0);
-            assert!((sum - 1.0).abs() <= 1e-9, "alpha {alpha}, view {deg} deg: ∫ pdf_l dL = {sum:.15}, want 1");
+            // With D written without cancellation this rule gives 1 within 1e-13 at alpha = 1e-3.
+            assert!((sum - 1.0).abs() <= 1e-12, "alpha {alpha}, view {deg} deg: ∫ pdf_l dL = {sum:.16}, want 1 (error {:.1e})", sum - 1.0);
         }
     }
 }
 
-/// `∫ f cos dL <= 1` (energy conservation), and close to 1 where masking is negligible.
-/// Cross-checked against the fitter's own albedo integrator (`fit::lobe_albedo`, a midpoint
-/// rule over VNDF random numbers): the two are independent quadratures of the same integral.
+/// `∫ f cos dL <= 1` (energy conservation), `0 <= ∫ f cos (1 - V.H)^5 <= ∫ f cos`, and close
+/// to 1 where masking is negligible. The quadrature is checked against importance sampling
+/// by `sample_l` (a different route to the same integral) in the last block.
 #[test]
 fn white_furnace() {
     for alpha in [1e-3, 0.05, 0.3, 1.0] {
         let g = Ggx::new(alpha);
-        for deg in [0.0, 45.0, 80.0] {
+        for deg in [0.0, 45.0, 80.0, 89.0] {
             let v = view(deg);
-            let (thetas, phis) = lobe_breaks(alpha, deg.to_radians(), 16);
-            let upper: Vec<f64> = thetas.iter().copied().filter(|&t| t < FRAC_PI_2).chain([FRAC_PI_2]).collect();
-            let norm = integrate_sphere(&DMat3::IDENTITY, &upper, &phis, 12, |l| g.eval_cos(v, l));
-            let fresnel = integrate_sphere(&DMat3::IDENTITY, &upper, &phis, 12, |l| {
-                g.eval_cos(v, l) * schlick_weight(v.dot((v + l).normalize()))
-            });
-            let fit = lobe_albedo(g, v, 1024);
-            println!(
-                "alpha {alpha:5}, view {deg:2} deg: ∫ f cos = {norm:.9} (lobe_albedo {:.9}), fresnel {fresnel:.9} ({:.9})",
-                fit.norm, fit.fresnel
-            );
+            let (norm, fresnel) = albedo_by_quadrature(g, v);
+            println!("alpha {alpha:5}, view {deg:2} deg: ∫ f cos = {norm:.9}, ∫ f cos (1 - V.H)^5 = {fresnel:.9}");
             assert!(norm <= 1.0 && norm > 0.0, "alpha {alpha}, view {deg}: ∫ f cos = {norm}");
             assert!(fresnel >= 0.0 && fresnel <= norm, "alpha {alpha}, view {deg}: fresnel {fresnel} vs norm {norm}");
-            assert!((norm - fit.norm).abs() <= 2e-5, "alpha {alpha}, view {deg}: quadrature {norm} vs lobe_albedo {}", fit.norm);
-            assert!(
-                (fresnel - fit.fresnel).abs() <= 2e-5,
-                "alpha {alpha}, view {deg}: fresnel quadrature {fresnel} vs lobe_albedo {}",
-                fit.fresnel
-            );
         }
     }
-    // Near-specular lobe at normal incidence: only masking (G2 / G1 ~ 1 - O(alpha^2)) is lost.
-    let v = view(0.0);
-    let (thetas, phis) = lobe_breaks(1e-3, 0.0, 16);
-    let upper: Vec<f64> = thetas.iter().copied().filter(|&t| t < FRAC_PI_2).chain([FRAC_PI_2]).collect();
-    let norm = integrate_sphere(&DMat3::IDENTITY, &upper, &phis, 12, |l| Ggx::new(1e-3).eval_cos(v, l));
+    // Near-specular lobe at normal incidence: only masking (G2 / G1 = 1 - O(alpha^2)) is lost.
+    let (norm, _) = albedo_by_quadrature(Ggx::new(1e-3), view(0.0));
     assert!(norm > 1.0 - 1e-5, "alpha 1e-3 at normal incidence: ∫ f cos = {norm}, want 1 - O(alpha^2)");
+    // Importance sampling: E[eval_cos / pdf_l] = E[G2 / G1] over 4M samples of a grazing,
+    // fairly sharp lobe (the hardest case for the quadrature); the weight is in [0, 1].
+    let (g, v) = (Ggx::new(0.05), view(80.0));
+    let (norm, _) = albedo_by_quadrature(g, v);
+    let mut rng = Pcg64::seed_from_u64(5);
+    let n = 4_000_000;
+    let (mut sum, mut sum2) = (0.0, 0.0);
+    for _ in 0..n {
+        let l = g.sample_l(v, DVec2::new(rng.random(), rng.random()));
+        let w = if l.z > 0.0 { g.eval_cos(v, l) / g.pdf_l(v, l) } else { 0.0 };
+        sum += w;
+        sum2 += w * w;
+    }
+    let mean = sum / f64::from(n);
+    let sigma = ((sum2 / f64::from(n) - mean * mean) / f64::from(n)).sqrt();
+    println!("alpha 0.05, view 80 deg: quadrature {norm:.6}, importance sampling {mean:.6} +- {sigma:.1e}");
+    assert!((mean - norm).abs() <= 5.0 * sigma, "quadrature {norm} vs importance sampling {mean} +- {sigma} (5 sigma)");
+}
+
+/// `(∫ f cos, ∫ f cos (1 - V.H)^5)` over the upper hemisphere, by graded Gauss-Legendre.
+fn albedo_by_quadrature(g: Ggx, v: DVec3) -> (f64, f64) {
+    let (thetas, phis) = lobe_breaks(g.alpha(), v.z.acos(), 16);
+    let upper: Vec<f64> = thetas.iter().copied().filter(|&t| t < FRAC_PI_2).chain([FRAC_PI_2]).collect();
+    let norm = integrate_sphere(&DMat3::IDENTITY, &upper, &phis, 12, |l| g.eval_cos(v, l));
+    let fresnel = integrate_sphere(&DMat3::IDENTITY, &upper, &phis, 12, |l| {
+        g.eval_cos(v, l) * schlick_weight(v.dot((v + l).normalize()))
+    });
+    (norm, fresnel)
 }
 
 #[test]
@@ -375,12 +415,11 @@ fn sample_wm_returns_visible_unit_normals() {
 fn ggx_config(alpha: f64, theta_deg: f64, samples: usize, seed: u64) -> Chi2Config {
     let theta_v = theta_deg.to_radians();
     let vz = theta_v.cos();
-    let s_theta = alpha / 4.0;
-    let s_phi = alpha * vz.max(0.05) / 4.0;
+    let (s_theta, s_phi) = (alpha / 4.0, alpha * vz.max(0.05) / 4.0);
     Chi2Config {
         frame: DMat3::IDENTITY,
-        theta_foci: vec![(theta_v, s_theta), (PI - theta_v, s_theta)],
-        phi_foci: vec![(PI, s_phi), (0.0, s_phi), (TAU, s_phi)],
+        theta_foci: vec![(theta_v, s_theta), (PI - theta_v, 1e-4)],
+        phi_foci: vec![(PI, s_phi.min(1e-4))],
         theta_breaks: vec![(-vz).acos()],
         theta_bins: 16,
         phi_bins: 16,

@@ -4,6 +4,7 @@
 //! is recovered whenever the line is JSON enough to hold one.
 
 use glam::DVec3;
+use polylight::brdf::Ggx;
 use serde::de::{Deserialize, Deserializer, MapAccess, Visitor};
 use serde_json::Value;
 use std::fmt;
@@ -88,13 +89,7 @@ impl Fields {
         let alpha = match (&self.alpha, &self.roughness) {
             (Some(alpha), None) => {
                 let alpha = number("alpha", alpha)?;
-                if !(polylight::brdf::Ggx::ALPHA_MIN..=1.0).contains(&alpha) {
-                    return Err(format!(
-                        "field `alpha`: alpha = {alpha} is outside [{}, 1]",
-                        polylight::brdf::Ggx::ALPHA_MIN
-                    ));
-                }
-                alpha
+                Ggx::try_new(alpha).map_err(|e| format!("field `alpha`: {e}"))?.alpha()
             }
             (None, Some(roughness)) => {
                 let roughness = number("roughness", roughness)?;
@@ -102,11 +97,11 @@ impl Fields {
                     return Err(format!(
                         "field `roughness`: roughness = {roughness} is outside [{ROUGHNESS_MIN}, 1] \
                          (alpha = roughness^2 must be in [{}, 1])",
-                        polylight::brdf::Ggx::ALPHA_MIN
+                        Ggx::ALPHA_MIN
                     ));
                 }
                 // 0.01^2 rounds to 1e-4 in f64; the max guards against a rounding step below it.
-                (roughness * roughness).max(polylight::brdf::Ggx::ALPHA_MIN)
+                (roughness * roughness).max(Ggx::ALPHA_MIN)
             }
             (Some(_), Some(_)) => return Err("give exactly one of `alpha` and `roughness`, not both".into()),
             (None, None) => return Err("give exactly one of `alpha` and `roughness` (neither is present)".into()),

@@ -17,9 +17,7 @@ pub fn view_deg(deg: f64) -> DVec3 {
 /// Newell normal (test-local, independent of the crate).
 pub fn newell(vertices: &[DVec3]) -> DVec3 {
     let n = vertices.len();
-    (0..n).fold(DVec3::ZERO, |acc, i| {
-        acc + vertices[i].cross(vertices[(i + 1) % n])
-    })
+    (0..n).fold(DVec3::ZERO, |acc, i| acc + vertices[i].cross(vertices[(i + 1) % n]))
 }
 
 /// Reorders the vertices so the one-sided light faces the origin.
@@ -46,12 +44,7 @@ pub fn square_towards(dir: DVec3, dist: f64, half: f64) -> Vec<DVec3> {
     let u = n.any_orthonormal_vector();
     let w = n.cross(u);
     let c = n * dist;
-    facing_origin(vec![
-        c + half * (-u - w),
-        c + half * (u - w),
-        c + half * (u + w),
-        c + half * (-u + w),
-    ])
+    facing_origin(vec![c + half * (-u - w), c + half * (u - w), c + half * (u + w), c + half * (-u + w)])
 }
 
 /// Rotation about the x axis.
@@ -74,24 +67,13 @@ pub struct Light {
 
 /// Tilted triangle, above the horizon.
 pub fn tilted_triangle() -> Vec<DVec3> {
-    facing_origin(vec![
-        DVec3::new(-1.0, 0.5, 1.0),
-        DVec3::new(1.5, -0.5, 2.0),
-        DVec3::new(0.2, 1.5, 0.6),
-    ])
+    facing_origin(vec![DVec3::new(-1.0, 0.5, 1.0), DVec3::new(1.5, -0.5, 2.0), DVec3::new(0.2, 1.5, 0.6)])
 }
 
 /// Non-convex L-shaped hexagon (notch at +x +y), tilted and placed on the
 /// -x side (where the highlight of views in +x falls).
 pub fn l_hexagon() -> Vec<DVec3> {
-    let base = [
-        (0.0, 0.0),
-        (2.0, 0.0),
-        (2.0, 1.0),
-        (1.0, 1.0),
-        (1.0, 2.0),
-        (0.0, 2.0),
-    ];
+    let base = [(0.0, 0.0), (2.0, 0.0), (2.0, 1.0), (1.0, 1.0), (1.0, 2.0), (0.0, 2.0)];
     facing_origin(
         base.iter()
             .map(|&(x, y)| {

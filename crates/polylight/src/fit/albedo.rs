@@ -23,13 +23,20 @@ pub struct LobeAlbedo {
 /// a quarter of its cells on a geometric grid over `eps - eps* in [1e-8 d, d]`,
 /// `d = 4 alpha^2` (clamped), the rest uniform in the polar angle of the spherical-cap point
 /// (uniform in eps would meet its sqrt singularity at the pole), each cell integrated by
-/// two-point Gauss-Legendre. Measured against `n = 2048`
-/// (`cargo run --release -p polylight --example albedo_convergence`), `n = 128` is within
-/// 1e-5 of convergence for most cells and within 3e-4 everywhere (worst: alpha near 0.01 at
-/// grazing views, where the crossing moves fast with the azimuth); the uniform 32x32 random
-/// estimate behind the published tables is up to 0.066 low there.
+/// two-point Gauss-Legendre. Measured against a converged rule (`cargo run --release -p
+/// polylight --example albedo_convergence`, and the fit tests), `n = 128` is within 1e-5 for
+/// most cells and within 2e-4 everywhere (worst: alpha 0.01 to 0.1 at grazing views, where
+/// the horizon crossing moves fast with the azimuth): below the 4.9e-4 step of the half
+/// floats tables ship in. The uniform 32x32 random estimate behind the published tables is up
+/// to 0.066 low there.
 #[must_use]
 pub fn lobe_albedo(ggx: Ggx, view: DVec3, n: usize) -> LobeAlbedo {
+    lobe_albedo_grid(ggx, view, n, n)
+}
+
+/// [`lobe_albedo`] with `azimuths` lines of `n` nodes.
+#[must_use]
+pub fn lobe_albedo_grid(ggx: Ggx, view: DVec3, azimuths: usize, n: usize) -> LobeAlbedo {
     let g1_v = ggx.g1(view);
     let vh_z = DVec3::new(ggx.alpha() * view.x, ggx.alpha() * view.y, view.z).normalize().z;
     let reflect_at = |u: DVec2| {
@@ -41,9 +48,11 @@ pub fn lobe_albedo(ggx: Ggx, view: DVec3, n: usize) -> LobeAlbedo {
     let tail_rows = (n / 4).max(1);
     let body_rows = (n / 2).saturating_sub(tail_rows).max(1);
     let log_span = 1e-8f64.ln();
-    let azimuth_step = 1.0 / n as f64;
+    // The lobe is mirror-symmetric about the plane of incidence (u1 -> 1 - u1): integrate
+    // half the azimuths at twice the density and double.
+    let azimuth_step = 0.5 / azimuths as f64;
     let (mut norm, mut fresnel) = (0.0, 0.0);
-    for i in 0..n {
+    for i in 0..azimuths {
         let u1 = (i as f64 + 0.5) * azimuth_step;
         let lz = |eps: f64| reflect_at(DVec2::new(u1, 1.0 - eps)).0.z;
         if lz(1.0) <= 0.0 {
@@ -79,8 +88,8 @@ pub fn lobe_albedo(ggx: Ggx, view: DVec3, n: usize) -> LobeAlbedo {
                 line_fresnel += weight * schlick_weight(v_dot_m);
             }
         }
-        norm += line_norm * azimuth_step;
-        fresnel += line_fresnel * azimuth_step;
+        norm += 2.0 * line_norm * azimuth_step;
+        fresnel += 2.0 * line_fresnel * azimuth_step;
     }
     LobeAlbedo { norm, fresnel }
 }
