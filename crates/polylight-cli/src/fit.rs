@@ -20,6 +20,13 @@ pub struct FitArgs {
     quiet: bool,
 }
 
+impl FitArgs {
+    /// The built-in default job: the 64x64 table into the working directory.
+    pub fn default_job() -> Self {
+        Self { size: 64, out: PathBuf::from("polylight-ggx-64.pltc"), quiet: false }
+    }
+}
+
 pub fn run(args: &FitArgs) -> Result<ExitCode> {
     let options = FitOptions { size: usize::from(args.size), ..FitOptions::default() };
     let provenance = format!(

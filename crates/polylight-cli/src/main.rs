@@ -10,8 +10,9 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(name = "polylight", version, about)]
 struct Cli {
+    /// With no command, fits the default 64x64 GGX table to `polylight-ggx-64.pltc`.
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Subcommand)]
@@ -25,8 +26,9 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Fit(args) => fit::run(&args),
-        Command::Eval(args) => eval::run(&args),
+        Some(Command::Fit(args)) => fit::run(&args),
+        Some(Command::Eval(args)) => eval::run(&args),
+        None => fit::run(&fit::FitArgs::default_job()),
     };
     match result {
         Ok(code) => code,

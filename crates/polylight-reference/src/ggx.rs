@@ -40,7 +40,7 @@ pub fn ndf(alpha: f64, m: DVec3) -> f64 {
     a2 * ratio * ratio / PI
 }
 
-/// Smith Λ for GGX \[Heitz14, GGX entry of the Λ table (Sec. 5)\]:
+/// Smith Λ for GGX \[Heitz14, Smith Λ of the GGX distribution\]:
 /// `Lambda(w) = (-1 + sqrt(1 + alpha^2 tan^2 theta_w)) / 2`.
 ///
 /// Evaluated as `a / (2 (1 + sqrt(1 + a)))` with `a = alpha^2 tan^2 theta`,
@@ -61,7 +61,7 @@ pub fn g1(alpha: f64, w: DVec3) -> f64 {
 
 /// Height-correlated Smith masking-shadowing
 /// `G2(V, L) = 1 / (1 + Lambda(V) + Lambda(L))` \[Heitz14, height-correlated
-/// masking-shadowing function, Sec. 6\]. Zero when either direction is below
+/// masking-shadowing function\]. Zero when either direction is below
 /// the horizon.
 pub fn g2(alpha: f64, v: DVec3, l: DVec3) -> f64 {
     if v.z <= 0.0 || l.z <= 0.0 {
@@ -127,14 +127,15 @@ pub fn reflected_pdf(alpha: f64, v: DVec3, l: DVec3) -> f64 {
 }
 
 /// Draws a visible normal `H ~ D_V(H)` with the spherical-cap method
-/// \[Dupuy23, Listing 3\], equivalent in distribution to \[Heitz18, Listing 1\].
+/// \[Dupuy23\], equivalent in distribution to the sampler of \[Heitz18\]
+/// (stretch, sample the visible hemisphere, unstretch).
 ///
 /// `u1, u2` are uniform in `[0, 1)`; `v` is a unit vector with `v.z > 0`.
 /// Returns a unit vector with `H.z >= 0`.
 pub fn sample_vndf(alpha: f64, v: DVec3, u1: f64, u2: f64) -> DVec3 {
-    // Warp to the hemisphere configuration (alpha = 1) [Heitz18, Sec. 2].
+    // Warp to the hemisphere configuration (alpha = 1) [Heitz18].
     let vh = DVec3::new(alpha * v.x, alpha * v.y, v.z).normalize();
-    // Sample the spherical cap z in (-vh.z, 1] uniformly [Dupuy23, Sec. 3].
+    // Sample the spherical cap z in (-vh.z, 1] uniformly [Dupuy23].
     let phi = 2.0 * PI * u1;
     let z = (1.0 - u2) * (1.0 + vh.z) - vh.z;
     let sin_theta = (1.0 - z * z).max(0.0).sqrt();
@@ -152,7 +153,7 @@ pub fn reflect(v: DVec3, h: DVec3) -> DVec3 {
 }
 
 /// `G2(V, L) / G1(V)`: the weight `f cos / pdf` of a VNDF sample
-/// \[Heitz18, Sec. 1\] (Fresnel excluded); zero when `L.z <= 0`.
+/// \[Heitz18\] (Fresnel excluded); zero when `L.z <= 0`.
 pub fn vndf_weight(alpha: f64, v: DVec3, l: DVec3) -> f64 {
     if l.z <= 0.0 || v.z <= 0.0 {
         return 0.0;

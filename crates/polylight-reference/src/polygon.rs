@@ -5,8 +5,11 @@
 use crate::error::ReferenceError;
 use glam::{DVec2, DVec3};
 
-/// Relative tolerance for planarity, as a fraction of the polygon's extent.
-pub(crate) const PLANARITY_TOLERANCE: f64 = 1e-6;
+/// Relative tolerance for planarity, as a fraction of the polygon's extent (largest distance
+/// from its centroid). The shading code allows 1e-4 of the diameter; since the extent is at
+/// least half the diameter, 2e-4 of the extent accepts every polygon the shading code accepts
+/// (the small deviation is projected onto the plane).
+pub(crate) const PLANARITY_TOLERANCE: f64 = 2e-4;
 
 /// Newell's normal of a polygon (Newell's method; Sutherland, Sproull,
 /// Schumacker 1974; Tampieri, "Newell's Method for Computing the Plane
@@ -40,7 +43,8 @@ pub(crate) fn triangle_area(a: DVec3, b: DVec3, c: DVec3) -> f64 {
 /// A validated planar simple polygon with its plane frame.
 #[derive(Clone, Debug)]
 pub(crate) struct PlanarPolygon {
-    /// Vertices in 3D (consecutive duplicates removed), original winding.
+    /// Vertices in 3D (consecutive duplicates removed, projected onto the
+    /// plane), original winding.
     pub vertices: Vec<DVec3>,
     /// Unit Newell normal.
     pub normal: DVec3,
@@ -63,7 +67,10 @@ pub(crate) struct PlanarPolygon {
 impl PlanarPolygon {
     /// Builds the polygon. Returns `Ok(None)` for a degenerate polygon (zero
     /// area after removing repeated vertices: zero solid angle), an error for
-    /// a non-planar or self-intersecting one. Vertices must be finite.
+    /// a non-planar (beyond [`PLANARITY_TOLERANCE`] of its extent) or
+    /// self-intersecting one. Vertices within the tolerance are projected
+    /// onto the plane through their average with the Newell normal.
+    /// Vertices must be finite.
     pub(crate) fn new(vertices: &[DVec3]) -> Result<Option<Self>, ReferenceError> {
         // Remove consecutive duplicates (including the closing pair).
         let mut verts: Vec<DVec3> = Vec::with_capacity(vertices.len());
@@ -97,6 +104,12 @@ impl PlanarPolygon {
             .fold((0, 0.0), |best, cur| if cur.1 > best.1 { cur } else { best });
         if distance > tolerance {
             return Err(ReferenceError::NonPlanar { index, distance, tolerance });
+        }
+
+        // Project onto the plane (moves vertices by at most `tolerance`) so
+        // that sampling, intersection and quadrature see one exact plane.
+        for v in &mut verts {
+            *v -= normal * normal.dot(*v - center);
         }
 
         let u = normal.any_orthonormal_vector();

@@ -4,12 +4,12 @@
 //! Three estimators of the same quantity, all seeded and deterministic
 //! (`rand_pcg::Pcg64::seed_from_u64(seed)`):
 //! - BRDF sampling: `L = reflect(V, H)`, `H ~ VNDF` \[Heitz18\]; weight
-//!   `F G2 / G1` \[Heitz18, Sec. 1\] when the ray hits the light.
+//!   `F G2 / G1` \[Heitz18\] when the ray hits the light.
 //! - light sampling: uniform area sampling of the polygon clipped to the
 //!   upper hemisphere, converted to solid angle.
 //! - MIS: one sample of each per iteration, combined with the balance
 //!   heuristic (Veach & Guibas, "Optimally Combining Sampling Techniques for
-//!   Monte Carlo Rendering", SIGGRAPH 1995, Eq. 7 / Veach's thesis Eq. 9.10).
+//!   Monte Carlo Rendering", SIGGRAPH 1995, balance heuristic).
 //!
 //! The standard error is computed from the `samples` independent
 //! per-iteration values.
@@ -51,7 +51,7 @@ fn light_sample(light: &PreparedLight, rng: &mut Pcg64) -> (DVec3, f64) {
 ///
 /// Per sample: `F(V.H) G2(V,L) / G1(V)` if `L.z > 0` and the ray hits the
 /// light, else 0 (the `D` and Jacobian factors cancel exactly
-/// \[Heitz18, Sec. 1\], so no large `D` values are formed even for tiny
+/// \[Heitz18\], so no large `D` values are formed even for tiny
 /// `alpha`).
 pub fn specular_brdf_sampling(query: &Query, samples: u32, seed: u64) -> Result<Estimate, crate::ReferenceError> {
     let p = prepare(query, samples)?;
@@ -128,7 +128,7 @@ pub fn specular_mis(query: &Query, samples: u32, seed: u64) -> Result<Estimate, 
 }
 
 /// Directional albedo `\int_{H^2} f(V, L) cos(theta_L) F(V.H) dL` by VNDF
-/// sampling (weight `F G2 / G1`, \[Heitz18, Sec. 1\]); lies in `(0, 1]` for
+/// sampling (weight `F G2 / G1`, \[Heitz18\]); lies in `(0, 1]` for
 /// `f0 = 1`. For white-furnace checks.
 pub fn directional_albedo(
     alpha: f64,

@@ -225,3 +225,16 @@ fn single_sample_has_infinite_stderr_unless_zero() {
     assert_eq!(e.mean, 1.0);
     assert_eq!(e.stderr, f64::INFINITY);
 }
+
+/// Vertices off the plane by far less than the tolerance (1e-6 of the
+/// extent) are accepted and projected; the result moves accordingly little.
+#[test]
+fn nearly_planar_polygons_are_accepted() {
+    let v = l_hexagon();
+    let mut perturbed = v.clone();
+    perturbed[2] += DVec3::new(0.0, 0.0, 1e-10);
+    let a = diffuse_quadrature(&v, false).unwrap();
+    let b = diffuse_quadrature(&perturbed, false).unwrap();
+    assert!((a - b).abs() < 1e-8 * a, "{a} vs {b}");
+    assert!(specular_mis(&query(perturbed, false), 100, 1).is_ok());
+}

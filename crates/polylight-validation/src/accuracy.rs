@@ -246,6 +246,8 @@ pub struct DiffuseSummary {
 pub struct AccuracyReport {
     /// Provenance of the table under test.
     pub table: String,
+    /// [`table_fingerprint`] of the table under test: which cells were measured.
+    pub table_fingerprint: u64,
     /// Provenance of the published table.
     pub published: Option<String>,
     /// Reference samples per technique.
@@ -347,22 +349,23 @@ pub fn run_accuracy(
     };
     let all = |_: &ConfigOutcome| true;
     let mut rows = Vec::new();
-    for a in 0..3 {
-        for v in 0..3 {
-            rows.push(row(format!("{} {}", ALPHA_BUCKET_NAMES[a], VIEW_BUCKET_NAMES[v]), Some(a), Some(v), &all));
+    for (a, alpha_name) in ALPHA_BUCKET_NAMES.iter().enumerate() {
+        for (v, view_name) in VIEW_BUCKET_NAMES.iter().enumerate() {
+            rows.push(row(format!("{alpha_name} {view_name}"), Some(a), Some(v), &all));
         }
     }
-    for a in 0..3 {
-        rows.push(row(format!("{} all views", ALPHA_BUCKET_NAMES[a]), Some(a), None, &all));
+    for (a, alpha_name) in ALPHA_BUCKET_NAMES.iter().enumerate() {
+        rows.push(row(format!("{alpha_name} all views"), Some(a), None, &all));
     }
-    for v in 0..3 {
-        rows.push(row(format!("all alpha {}", VIEW_BUCKET_NAMES[v]), None, Some(v), &all));
+    for (v, view_name) in VIEW_BUCKET_NAMES.iter().enumerate() {
+        rows.push(row(format!("all alpha {view_name}"), None, Some(v), &all));
     }
     rows.push(row("overall".into(), None, None, &all));
-    let coverage_rows = [(0.1, f64::INFINITY, "coverage >= 10%"), (0.01, 0.1, "coverage 1-10%"), (0.0, 0.01, "coverage < 1%")]
-        .into_iter()
-        .map(|(lo, hi, name)| row(name.into(), None, None, &|o: &ConfigOutcome| (lo..hi).contains(&o.coverage())))
-        .collect();
+    let coverage_rows =
+        [(0.1, f64::INFINITY, "coverage >= 10%"), (0.01, 0.1, "coverage 1-10%"), (0.0, 0.01, "coverage < 1%")]
+            .into_iter()
+            .map(|(lo, hi, name)| row(name.into(), None, None, &|o: &ConfigOutcome| (lo..hi).contains(&o.coverage())))
+            .collect();
     let mut placements: Vec<Placement> = compared.iter().map(|o| o.placement).collect();
     placements.sort();
     placements.dedup();
@@ -375,6 +378,7 @@ pub fn run_accuracy(
     let diffuse = summarise_diffuse(&outcomes);
     AccuracyReport {
         table: table.provenance().to_string(),
+        table_fingerprint: table_fingerprint(table),
         published: published.map(|p| p.provenance().to_string()),
         samples,
         seed,
@@ -388,13 +392,26 @@ pub fn run_accuracy(
     }
 }
 
-fn evaluate(
-    config: &Config,
-    table: &LtcTable,
-    published: Option<&LtcTable>,
-    samples: u32,
-    seed: u64,
-) -> ConfigOutcome {
+/// FNV-1a (64-bit) of a table's size and the bits of every cell value: tells apart reports made
+/// with different tables that share a provenance string.
+#[must_use]
+pub fn table_fingerprint(table: &LtcTable) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |x: u32| {
+        for b in x.to_le_bytes() {
+            h = (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    eat(table.size() as u32);
+    for c in table.cells() {
+        for v in [c.m_inv[0], c.m_inv[1], c.m_inv[2], c.m_inv[3], c.norm, c.fresnel] {
+            eat(v.to_bits());
+        }
+    }
+    h
+}
+
+fn evaluate(config: &Config, table: &LtcTable, published: Option<&LtcTable>, samples: u32, seed: u64) -> ConfigOutcome {
     let mut outcome = ConfigOutcome {
         index: config.index,
         description: config.to_string(),
@@ -437,9 +454,10 @@ fn evaluate(
     outcome.diffuse_quadrature = quadrature;
     outcome.published =
         published.map(|t| shade(t, config.alpha, config.f0, config.view, &polygon, config.sides()).specular);
-    outcome.status = if !(reference.mean >= REFERENCE_FLOOR) {
+    // The reference crate never returns NaN, so plain comparisons decide.
+    outcome.status = if reference.mean < REFERENCE_FLOOR {
         Status::BelowFloor
-    } else if !(reference.stderr <= MAX_REFERENCE_REL_STDERR * reference.mean) {
+    } else if reference.stderr > MAX_REFERENCE_REL_STDERR * reference.mean {
         Status::Noisy
     } else {
         Status::Compared
@@ -469,7 +487,8 @@ fn summarise_diffuse(outcomes: &[ConfigOutcome]) -> DiffuseSummary {
         if q >= DIFFUSE_SMALL {
             s.compared += 1;
             let rel = (d - q).abs() / q;
-            if !(rel <= s.max_rel_error) {
+            // NaN cannot occur (q >= DIFFUSE_SMALL > 0 and both are finite), but would count.
+            if rel.is_nan() || rel > s.max_rel_error {
                 s.max_rel_error = rel;
                 s.worst_rel = Some(o.index);
             }
@@ -486,12 +505,16 @@ fn pct(x: f64) -> String {
 }
 
 fn ratio(ours: f64, published: f64) -> String {
-    if ours.is_nan() || published.is_nan() || published == 0.0 { "-".into() } else { format!("{:.2}", ours / published) }
+    if ours.is_nan() || published.is_nan() || published == 0.0 {
+        "-".into()
+    } else {
+        format!("{:.2}", ours / published)
+    }
 }
 
 fn short(provenance: &str) -> String {
     let line = provenance.lines().next().unwrap_or("");
-    if line.chars().count() > 110 { format!("{}...", line.chars().take(107).collect::<String>()) } else { line.into() }
+    if line.chars().count() > 90 { format!("{}...", line.chars().take(87).collect::<String>()) } else { line.into() }
 }
 
 impl fmt::Display for AccuracyReport {
@@ -500,7 +523,7 @@ impl fmt::Display for AccuracyReport {
         let invalid: Vec<&ConfigOutcome> =
             self.outcomes.iter().filter(|o| matches!(o.status, Status::Invalid(_))).collect();
         writeln!(f, "LTC specular accuracy against Monte Carlo ground truth")?;
-        writeln!(f, "  ours:      {}", short(&self.table))?;
+        writeln!(f, "  ours:      {} (cells fnv1a {:#018x})", short(&self.table), self.table_fingerprint)?;
         if let Some(p) = &self.published {
             writeln!(f, "  published: {}", short(p))?;
         }
@@ -524,12 +547,25 @@ impl fmt::Display for AccuracyReport {
         )?;
         writeln!(f, "  time: {:.1} s", self.elapsed.as_secs_f64())?;
         writeln!(f)?;
-        writeln!(f, "relative error |S - ref| / ref (ratio = ours / published; '!' marks a row where ours is worse; \
-             med noise = median reference stderr / ref)")?;
+        writeln!(
+            f,
+            "relative error |S - ref| / ref (ratio = ours / published; '!' marks a row where ours is worse; \
+             med noise = median reference stderr / ref)"
+        )?;
         writeln!(
             f,
             "{:<28} {:>5} | {:>9} {:>9} {:>6} | {:>9} {:>9} {:>6} | {:>9} {:>9} | {:>9}",
-            "bucket", "n", "med ours", "med pub", "ratio", "p90 ours", "p90 pub", "ratio", "max ours", "max pub", "med noise"
+            "bucket",
+            "n",
+            "med ours",
+            "med pub",
+            "ratio",
+            "p90 ours",
+            "p90 pub",
+            "ratio",
+            "max ours",
+            "max pub",
+            "med noise"
         )?;
         let placement_rows = self.by_placement.iter().map(|(_, r)| r);
         let coverage_start = 16 + self.by_placement.len();
@@ -622,6 +658,33 @@ mod tests {
         assert_eq!(percentile(&v, 1.0), 5.0);
         assert_eq!(percentile(&[2.0], 0.9), 2.0);
         assert!(percentile(&[], 0.5).is_nan());
+    }
+
+    #[test]
+    fn a_table_compared_with_itself_ties_everywhere() {
+        let table = LtcTable::ggx();
+        let configs = crate::configs::generate_configs(36, 9);
+        let report = run_accuracy(table, Some(table), &configs, 2048, 9);
+        assert_eq!(report.rows.len(), 16);
+        assert_eq!(report.outcomes.len(), 36);
+        assert!(report.losses().is_empty(), "{report}");
+        for r in &report.rows {
+            assert_eq!(Some(r.ours), r.published, "{}", r.name);
+        }
+        assert_eq!(report.overall().ours.count, report.count(&Status::Compared));
+        let text = report.to_string();
+        assert!(text.contains("overall") && text.contains("worst configs"), "{text}");
+        // Deterministic.
+        let again = run_accuracy(table, Some(table), &configs, 2048, 9);
+        assert_eq!(report.outcomes, again.outcomes);
+    }
+
+    #[test]
+    fn without_a_published_table_only_ours_is_reported() {
+        let configs = crate::configs::generate_configs(9, 4);
+        let report = run_accuracy(LtcTable::ggx(), None, &configs, 1024, 4);
+        assert!(report.published.is_none() && report.rows.iter().all(|r| r.published.is_none()));
+        assert!(report.losses().is_empty());
     }
 
     #[test]

@@ -172,7 +172,7 @@ pub fn generate_configs(count: usize, seed: u64) -> Vec<Config> {
 pub fn generate_config(index: usize, seed: u64) -> Config {
     let mut rng = Pcg64::seed_from_u64(mix(seed, index as u64));
     let (alpha_lo, alpha_hi) = ALPHA_BUCKETS[index % 3];
-    let alpha = if index % 2 == 0 {
+    let alpha = if index.is_multiple_of(2) {
         (alpha_lo.ln() + rng.random::<f64>() * (alpha_hi.ln() - alpha_lo.ln())).exp()
     } else {
         alpha_lo + rng.random::<f64>() * (alpha_hi - alpha_lo)
@@ -211,7 +211,8 @@ pub fn generate_config(index: usize, seed: u64) -> Config {
         Placement::Horizon => {
             let elevation = (-6.0 + 16.0 * rng.random::<f64>()).to_radians();
             // Three in four on the mirror side, where the lobe meets the horizon.
-            let azimuth = if rng.random::<f64>() < 0.75 { mirror_side_azimuth(&mut rng) } else { TAU * rng.random::<f64>() };
+            let azimuth =
+                if rng.random::<f64>() < 0.75 { mirror_side_azimuth(&mut rng) } else { TAU * rng.random::<f64>() };
             let dir = spherical(elevation, azimuth);
             let rho = log_uniform(&mut rng, 0.15, 0.7);
             place(&outline, dir, rho, &mut rng)
@@ -335,7 +336,8 @@ fn pick_shape(rng: &mut Pcg64) -> (String, Vec<DVec2>) {
             let rot = TAU * rng.random::<f64>();
             let corners = [(1.0, aspect), (-1.0, aspect), (-1.0, -aspect), (1.0, -aspect)];
             let scale = 1.0 / (1.0 + aspect * aspect).sqrt();
-            let outline = corners.iter().map(|&(x, y)| DVec2::from_angle(rot).rotate(DVec2::new(x, y)) * scale).collect();
+            let outline =
+                corners.iter().map(|&(x, y)| DVec2::from_angle(rot).rotate(DVec2::new(x, y)) * scale).collect();
             ("quad-rect".into(), outline)
         } else {
             ("quad".into(), on_circle(rng, 4, 0.35))

@@ -73,9 +73,12 @@ fn check(report: &AccuracyReport) {
     }
 
     let Some(_) = &report.published else { return };
+    let overall = report.overall();
     let mut failures: Vec<String> = report
         .losses()
         .iter()
+        // The overall row has the stricter check below.
+        .filter(|r| !std::ptr::eq(**r, overall))
         .map(|r| {
             let p = r.published.expect("a published table was given");
             format!(
@@ -88,7 +91,6 @@ fn check(report: &AccuracyReport) {
             )
         })
         .collect();
-    let overall = report.overall();
     let p = overall.published.expect("a published table was given");
     if !(overall.ours.median < p.median && overall.ours.p90 < p.p90) {
         failures.push(format!(

@@ -70,19 +70,37 @@ fn light_entirely_below_the_horizon_gives_exactly_zero_in_both() {
         // A floor below the surface facing up (toward the shading point).
         (
             "floor facing up",
-            vec![DVec3::new(-1.0, -1.0, -1.0), DVec3::new(1.0, -1.0, -1.0), DVec3::new(1.0, 1.0, -1.0), DVec3::new(-1.0, 1.0, -1.0)],
+            vec![
+                DVec3::new(-1.0, -1.0, -1.0),
+                DVec3::new(1.0, -1.0, -1.0),
+                DVec3::new(1.0, 1.0, -1.0),
+                DVec3::new(-1.0, 1.0, -1.0),
+            ],
         ),
         // A vertical wall reaching up to z = -1e-9.
         (
             "wall just below",
-            vec![DVec3::new(1.0, -1.0, -2.0), DVec3::new(1.0, 1.0, -2.0), DVec3::new(1.0, 1.0, -1e-9), DVec3::new(1.0, -1.0, -1e-9)],
+            vec![
+                DVec3::new(1.0, -1.0, -2.0),
+                DVec3::new(1.0, 1.0, -2.0),
+                DVec3::new(1.0, 1.0, -1e-9),
+                DVec3::new(1.0, -1.0, -1e-9),
+            ],
         ),
         // A huge tilted triangle, all below.
-        ("huge tilted triangle", vec![DVec3::new(-50.0, -50.0, -0.5), DVec3::new(50.0, -50.0, -0.5), DVec3::new(0.0, 50.0, -30.0)]),
+        (
+            "huge tilted triangle",
+            vec![DVec3::new(-50.0, -50.0, -0.5), DVec3::new(50.0, -50.0, -0.5), DVec3::new(0.0, 50.0, -30.0)],
+        ),
         // Touching the horizon plane along an edge: zero area above it.
         (
             "wall touching z = 0",
-            vec![DVec3::new(1.0, -1.0, -2.0), DVec3::new(1.0, 1.0, -2.0), DVec3::new(1.0, 1.0, 0.0), DVec3::new(1.0, -1.0, 0.0)],
+            vec![
+                DVec3::new(1.0, -1.0, -2.0),
+                DVec3::new(1.0, 1.0, -2.0),
+                DVec3::new(1.0, 1.0, 0.0),
+                DVec3::new(1.0, -1.0, 0.0),
+            ],
         ),
     ];
     let view = DVec3::new(0.6, 0.0, 0.8);
@@ -110,7 +128,12 @@ fn slivers_above_the_horizon_and_tiny_lights() {
     // A wall from z = -1 up to z = eps: the form factor above the horizon shrinks like eps^2.
     let mut report = Vec::new();
     for eps in [1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6] {
-        let wall = [DVec3::new(1.0, 1.0, -1.0), DVec3::new(1.0, -1.0, -1.0), DVec3::new(1.0, -1.0, eps), DVec3::new(1.0, 1.0, eps)];
+        let wall = [
+            DVec3::new(1.0, 1.0, -1.0),
+            DVec3::new(1.0, -1.0, -1.0),
+            DVec3::new(1.0, -1.0, eps),
+            DVec3::new(1.0, 1.0, eps),
+        ];
         // Wound counter-clockwise seen from the origin: faces it.
         let (rel, abs) = compare(&wall, false, &format!("sliver eps {eps:e}"));
         report.push(format!("eps {eps:e}: rel {rel:?} abs {abs:.2e}"));

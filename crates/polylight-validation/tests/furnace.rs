@@ -68,7 +68,10 @@ fn diffuse_furnace_is_one_up_to_the_finite_quad() {
     let mut quad = huge_quad();
     for pass in 0..2 {
         let d = polylight::polygon::form_factor(&Polygon::new(&quad).unwrap(), Sides::Two);
-        println!("diffuse furnace (winding {pass}): {d:.15} exact {exact:.15} (1 - exact = {deficit:.3e}), error {:.1e}", d - exact);
+        println!(
+            "diffuse furnace (winding {pass}): {d:.15} exact {exact:.15} (1 - exact = {deficit:.3e}), error {:.1e}",
+            d - exact
+        );
         assert!((d - exact).abs() <= 1e-12, "diffuse {d:.15} vs exact {exact:.15}");
         assert!((1.0 - d).abs() <= 8.2e-7, "diffuse {d:.15} is not within the quad's deficit of 1");
         let q = polylight_reference::diffuse_quadrature(&quad, true).unwrap();

@@ -98,7 +98,8 @@ impl Polygon {
         let newell = newell_normal(vertices);
         let diameter = vertices.iter().flat_map(|a| vertices.iter().map(move |b| a.distance(*b))).fold(0.0, f64::max);
         // Area below (1e-12 diameter)^2 is indistinguishable from rounding noise.
-        if !(newell.length() > 1e-12 * diameter * diameter) {
+        let area2 = newell.length();
+        if area2.is_nan() || area2 <= 1e-12 * diameter * diameter {
             return Err(PolygonError::Degenerate);
         }
         let normal = newell.normalize();

@@ -360,7 +360,7 @@ fn integrate_matches_hit_counting_and_area_quadrature() {
 /// lower hemisphere gets the rest with `integrate`, and exactly 0 above the horizon.
 #[test]
 fn hemisphere_masses_have_the_closed_form() {
-    let h = 1e8;
+    let h = 1e12;
     let square = |z: f64| [DVec3::new(-h, -h, z), DVec3::new(h, -h, z), DVec3::new(h, h, z), DVec3::new(-h, h, z)];
     // At z = 1, wound clockwise from below: its normal is -z, toward the origin.
     let mut top = square(1.0);
@@ -382,11 +382,12 @@ fn hemisphere_masses_have_the_closed_form() {
         let got_upper_clipped = ltc.integrate_above_horizon(&top, Sides::One);
         let got_lower = ltc.integrate(&bottom, Sides::Two);
         println!("{name:20}: upper mass {upper:.9}, integral 1{:+.1e} (relative)", got_upper / upper - 1.0);
-        // The finite square misses elevations below about 1/h = 1e-8 rad.
+        // The finite square misses elevations below about 1/h = 1e-12 rad: the deficit was
+        // measured to scale exactly as 1/h (0.88 / h for one random lobe, h = 1e2 to 1e12).
         for (what, got, want) in
             [("upper", got_upper, upper), ("upper, clipped first", got_upper_clipped, upper), ("lower", got_lower, lower)]
         {
-            assert!((got - want).abs() <= 1e-7, "{name}: {what} mass {got:.12}, closed form {want:.12}");
+            assert!((got - want).abs() <= 1e-10, "{name}: {what} mass {got:.15}, closed form {want:.15}");
         }
         assert_eq!(ltc.integrate_above_horizon(&bottom, Sides::Two), 0.0, "{name}: lower light above the horizon");
         assert_eq!(ltc.integrate(&away, Sides::One), 0.0, "{name}: one-sided lower light facing away");

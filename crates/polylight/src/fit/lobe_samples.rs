@@ -101,7 +101,7 @@ impl LobeSamples {
     #[must_use]
     pub fn distance(&self, m_inv: DMat3, power: Power) -> f64 {
         let det = m_inv.determinant();
-        if !(det > 0.0) {
+        if det.is_nan() || det <= 0.0 {
             return f64::INFINITY;
         }
         let [c0, c1, c2] = m_inv.to_cols_array_2d();
