@@ -47,12 +47,14 @@ fn edge_angles() -> Vec<f64> {
 /// With `a = x` and `b = (cos t, sin t, 0)` both are along z and their ratio is the fast
 /// `theta / sin theta` over the exact one.
 ///
-/// Measured (and asserted a little above): where `1 - cos^2 >= 1e-7`, the rational fit's
-/// relative error peaks at 8.2e-4 (near theta = 1.4); this is the approximation's inherent
-/// error (Hill and Heitz's cubic-over-quadratic fit, meant for f32 shaders). Within 3.2e-4
-/// rad of antipodal vertices (`1 - cos^2 < 1e-7`) the shader's clamp of `sin^2` at 1e-7 takes
-/// over: the fast integral tends to `|a x b| * 2 pi / (2 sqrt(1e-7))`, i.e. to 0 instead of
-/// pi, a relative error approaching -100% (an edge passing that close to the shading point).
+/// Measured (and asserted a little above, at 1.5e-6): outside the clamp the rational fit's
+/// relative error peaks at 1.424e-6 as theta -> 0 (its value at cos = 1 is
+/// 1.3654346 / 8.5792664 = (1 + 1.424e-6) / (2 pi)); elsewhere it stays below 5e-7. This is
+/// the approximation's inherent error (Hill and Heitz's cubic-over-quadratic fit in |cos|,
+/// meant for f32 shaders). Within 3.2e-4 rad of antipodal vertices (`1 - cos^2 < 1e-7`) the
+/// shader's clamp of `sin^2` at 1e-7 takes over: the fast integral tends to
+/// `|a x b| pi / sqrt(1e-7)`, i.e. to 0 instead of pi, a relative error approaching -100%
+/// (measured 0.997 at pi - 1e-6): an edge passing that close to the shading point.
 #[test]
 fn fast_edge_integral_error_over_all_angles() {
     let (mut worst_fit, mut worst_fit_at) = (0.0f64, 0.0);
@@ -75,8 +77,9 @@ fn fast_edge_integral_error_over_all_angles() {
             assert!(fast.z.is_finite() && fast.z > 0.0 && fast.z <= exact.z, "clamped edge at {t}: fast {} exact {}", fast.z, exact.z);
         }
     }
-    println!("fast edge integral: worst relative error {worst_fit:.3e} at theta = {worst_fit_at:.4}; within the clamp {worst_clamped:.3}");
-    assert!(worst_fit <= 1.0e-3, "fast edge integral: relative error {worst_fit:e} at theta {worst_fit_at} exceeds 1e-3");
+    println!("fast edge integral: worst relative error {worst_fit:.4e} at theta = {worst_fit_at:.1e}; within the clamp {worst_clamped:.3}");
+    assert!(worst_fit <= 1.5e-6, "fast edge integral: relative error {worst_fit:e} at theta {worst_fit_at} exceeds 1.5e-6");
+    assert!(worst_clamped > 0.99, "the clamp region should reach antipodal edges: worst {worst_clamped}");
     // Exactly opposite and exactly equal vertices give 0 in both.
     for (a, b) in [(DVec3::X, -DVec3::X), (DVec3::Y, DVec3::Y)] {
         assert_eq!(edge_integral_exact(a, b), DVec3::ZERO, "exact({a}, {b})");
@@ -507,7 +510,8 @@ fn polygon_new_reports_what_is_wrong() {
     assert!(Polygon::new(&hexagon).is_ok(), "a vertex within the planarity tolerance must be accepted");
 
     // A bow tie: edge 0 (vertices 0-1) crosses edge 2 (vertices 2-3).
-    let bow_tie = [DVec3::new(0.0, 0.0, 1.0), DVec3::new(1.0, 1.0, 1.0), DVec3::new(1.0, 0.0, 1.0), DVec3::new(0.0, 1.0, 1.0)];
+    // (Asymmetric, so that its two lobes do not cancel to a zero Newell normal.)
+    let bow_tie = [DVec3::new(0.0, 0.0, 1.0), DVec3::new(2.0, 2.0, 1.0), DVec3::new(3.0, 0.0, 1.0), DVec3::new(0.0, 1.0, 1.0)];
     let e = err(&bow_tie);
     assert_eq!(e, PolygonError::SelfIntersecting { first: 0, second: 2 });
     assert!(e.to_string().contains("edge 0") && e.to_string().contains("edge 2"), "message: {e}");
@@ -527,7 +531,9 @@ fn polygon_new_reports_what_is_wrong() {
 /// rounding, far beyond where squares of coordinates would overflow or underflow.
 #[test]
 fn results_are_scale_invariant_over_the_whole_range() {
-    let v = [DVec3::new(-0.3, 0.2, 0.4), DVec3::new(0.9, -0.1, 0.8), DVec3::new(0.7, 1.1, -0.3), DVec3::new(-0.2, 0.9, -0.1)];
+    // A convex quad in a tilted plane, crossing the horizon.
+    let (o, e1, e2) = (DVec3::new(0.1, 0.3, 0.2), DVec3::new(1.0, 0.0, 0.3), DVec3::new(0.0, 1.0, -0.4));
+    let v = [(-0.5, -0.4), (0.8, -0.6), (0.9, 0.7), (-0.4, 0.9)].map(|(a, b)| o + a * e1 + b * e2);
     let ltc = Ltc::from_m(DMat3::from_cols(DVec3::new(0.4, 0.0, 0.1), DVec3::new(0.0, 0.7, 0.0), DVec3::new(0.5, 0.0, 1.0)))
         .expect("ok");
     let base = polygon(&v);

@@ -97,7 +97,8 @@ impl Default for CellFitSettings {
 
 /// Fits the LTC of the GGX lobe `alpha` at `cos_theta` (view `(sin, 0, cos)`), starting from
 /// `start`. Nelder-Mead runs on `(ln m11, ln m22, m13)` (scales are positive and span four
-/// decades), then restarts once from its result, a standard guard against a collapsed simplex.
+/// decades), then restarts once from its result with a smaller simplex, a standard guard
+/// against a collapsed simplex.
 #[must_use]
 pub fn fit_cell(alpha: f64, cos_theta: f64, start: LobeParams, settings: &CellFitSettings) -> CellFit {
     let ggx = Ggx::new(alpha);
@@ -117,8 +118,9 @@ pub fn fit_cell(alpha: f64, cos_theta: f64, start: LobeParams, settings: &CellFi
     let mut x = [start.m11.ln(), start.m22.ln(), start.m13];
     let mut evaluations = 0;
     let mut value = f64::INFINITY;
-    for _ in 0..2 {
-        let step = [0.1, 0.1, 0.05 * start.m11.max(0.01)];
+    // The restart uses a simplex a fifth the size: it only has to confirm the minimum.
+    for scale in [1.0, 0.2] {
+        let step = [0.1 * scale, 0.1 * scale, 0.05 * scale * x[0].exp().max(0.01)];
         let found = minimize(objective, x, step, settings.tolerance, settings.max_evaluations);
         x = found.x;
         value = found.value;

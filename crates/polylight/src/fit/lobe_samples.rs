@@ -48,26 +48,29 @@ impl LobeSamples {
             weight: Vec::with_capacity(capacity),
             average_direction: DVec3::Z,
         };
-        let mut push = |l: DVec3| {
-            let weight = 1.0 / (n_brdf * ggx.pdf_l(view, l) + n_uniform * uniform_pdf);
+        let mut push = |l: DVec3, mirror: f64| {
+            let weight = mirror / (n_brdf * ggx.pdf_l(view, l) + n_uniform * uniform_pdf);
             s.x.push(l.x);
             s.y.push(l.y);
             s.z.push(l.z);
             s.lobe.push(ggx.eval_cos(view, l) / norm);
             s.weight.push(weight);
         };
+        // Lobe and LTC are both even in y (the view and M have no y coupling) and each grid is
+        // mirror-symmetric in its azimuth index (i <-> n-1-i): keep half of it, weight doubled.
+        let mirror = |i: usize, n: usize| if 2 * i + 1 == n { 1.0 } else { 2.0 };
         for j in 0..brdf_n {
-            for i in 0..brdf_n {
+            for i in 0..brdf_n.div_ceil(2) {
                 let u = DVec2::new((i as f64 + 0.5) / brdf_n as f64, (j as f64 + 0.5) / brdf_n as f64);
-                push(ggx.sample_l(view, u));
+                push(ggx.sample_l(view, u), mirror(i, brdf_n));
             }
         }
         for j in 0..uniform_n {
-            for i in 0..uniform_n {
+            for i in 0..uniform_n.div_ceil(2) {
                 let z = 1.0 - 2.0 * (j as f64 + 0.5) / uniform_n as f64;
                 let phi = TAU * (i as f64 + 0.5) / uniform_n as f64;
                 let r = (1.0 - z * z).max(0.0).sqrt();
-                push(DVec3::new(r * phi.cos(), r * phi.sin(), z));
+                push(DVec3::new(r * phi.cos(), r * phi.sin(), z), mirror(i, uniform_n));
             }
         }
         let mut average = DVec3::ZERO;
@@ -100,26 +103,47 @@ impl LobeSamples {
     /// `p` = 1 the total-variation distance reported by the fit).
     #[must_use]
     pub fn distance(&self, m_inv: DMat3, power: Power) -> f64 {
+        match power {
+            Power::One => self.distance_with::<false>(m_inv),
+            Power::Three => self.distance_with::<true>(m_inv),
+        }
+    }
+
+    /// The distance loop, written as four independent lanes over the five arrays so that it
+    /// vectorises (a single accumulator chain would serialise the adds).
+    fn distance_with<const CUBE: bool>(&self, m_inv: DMat3) -> f64 {
         let det = m_inv.determinant();
         if det.is_nan() || det <= 0.0 {
             return f64::INFINITY;
         }
         let [c0, c1, c2] = m_inv.to_cols_array_2d();
         let scale = det * FRAC_1_PI;
-        let mut sum = 0.0;
-        for i in 0..self.len() {
-            let (x, y, z) = (self.x[i], self.y[i], self.z[i]);
+        let term = |x: f64, y: f64, z: f64, lobe: f64, weight: f64| {
             let wx = c0[0] * x + c1[0] * y + c2[0] * z;
             let wy = c0[1] * x + c1[1] * y + c2[1] * z;
             let wz = c0[2] * x + c1[2] * y + c2[2] * z;
             let len2 = wx * wx + wy * wy + wz * wz;
             let ltc = wz.max(0.0) * scale / (len2 * len2);
-            let diff = (self.lobe[i] - ltc).abs();
-            let term = match power {
-                Power::One => diff,
-                Power::Three => diff * diff * diff,
-            };
-            sum += self.weight[i] * term;
+            let diff = (lobe - ltc).abs();
+            weight * if CUBE { diff * diff * diff } else { diff }
+        };
+        const LANES: usize = 4;
+        let mut acc = [0.0; LANES];
+        let body = self.x.len() / LANES * LANES;
+        for ((((x, y), z), lobe), w) in self.x[..body]
+            .chunks_exact(LANES)
+            .zip(self.y[..body].chunks_exact(LANES))
+            .zip(self.z[..body].chunks_exact(LANES))
+            .zip(self.lobe[..body].chunks_exact(LANES))
+            .zip(self.weight[..body].chunks_exact(LANES))
+        {
+            for k in 0..LANES {
+                acc[k] += term(x[k], y[k], z[k], lobe[k], w[k]);
+            }
+        }
+        let mut sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+        for i in body..self.x.len() {
+            sum += term(self.x[i], self.y[i], self.z[i], self.lobe[i], self.weight[i]);
         }
         sum
     }
