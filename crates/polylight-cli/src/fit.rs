@@ -18,17 +18,31 @@ pub struct FitArgs {
     /// Do not draw a progress bar.
     #[arg(long)]
     quiet: bool,
+    /// VNDF directions per axis of the metric's quadrature.
+    #[arg(long, default_value_t = 32, value_parser = clap::value_parser!(u16).range(4..=256))]
+    brdf_samples: u16,
+    /// Uniform directions per axis of the metric's quadrature.
+    #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u16).range(4..=256))]
+    uniform_samples: u16,
 }
 
 impl FitArgs {
     /// The built-in default job: the 64x64 table into the working directory.
     pub fn default_job() -> Self {
-        Self { size: 64, out: PathBuf::from("polylight-ggx-64.pltc"), quiet: false }
+        Self {
+            size: 64,
+            out: PathBuf::from("polylight-ggx-64.pltc"),
+            quiet: false,
+            brdf_samples: 32,
+            uniform_samples: 16,
+        }
     }
 }
 
 pub fn run(args: &FitArgs) -> Result<ExitCode> {
-    let options = FitOptions { size: usize::from(args.size), ..FitOptions::default() };
+    let mut options = FitOptions { size: usize::from(args.size), ..FitOptions::default() };
+    options.cell.brdf_samples_per_axis = usize::from(args.brdf_samples);
+    options.cell.uniform_samples_per_axis = usize::from(args.uniform_samples);
     let provenance = format!(
         "polylight {} fit: `polylight fit --size {} --out {}`; GGX, height-correlated Smith G2, L3 metric; settings {:?}",
         env!("CARGO_PKG_VERSION"),

@@ -18,7 +18,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     };
     let configs = generate_configs(count, seed);
-    let report = run_accuracy(LtcTable::ggx(), published.as_ref(), &configs, samples, seed);
+    // POLYLIGHT_TABLE=FILE compares another table instead of the shipped one.
+    let table = match std::env::var_os("POLYLIGHT_TABLE") {
+        Some(path) => LtcTable::read(std::path::Path::new(&path))?,
+        None => LtcTable::ggx().clone(),
+    };
+    let report = run_accuracy(&table, published.as_ref(), &configs, samples, seed);
     println!("{report}");
     Ok(())
 }

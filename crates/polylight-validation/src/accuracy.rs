@@ -35,9 +35,10 @@ pub const REFERENCE_FLOOR: f64 = 1e-6;
 pub const MAX_REFERENCE_REL_STDERR: f64 = 0.01;
 
 /// Below this quadrature value the diffuse error is measured absolutely rather than
-/// relatively: `1e-5` relative of `1e-7` is `1e-12`, the order of the rounding error of a
-/// contour sum of up to 40 edge terms of size up to 1/2 (about `40 * 0.5 * 2^-52 = 4.4e-15`)
-/// amplified by the cancellation of a sliver left by horizon clipping.
+/// relatively (and should stay below `1e-5 * 1e-7 = 1e-12`): the contour sum's rounding error
+/// does not shrink with the result (measured up to about 4e-17 absolute on slivers left above
+/// the horizon, see `tests/diffuse.rs`), so the relative error of a small enough sliver grows
+/// without bound even though nothing visible is wrong.
 pub const DIFFUSE_SMALL: f64 = 1e-7;
 
 /// Why a config did not enter the specular statistics.

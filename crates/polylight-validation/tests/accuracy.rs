@@ -6,9 +6,12 @@
 //! larger than the published table's, and overall both are strictly smaller. The rules (what is
 //! skipped, the buckets, the percentile) are in `polylight_validation::accuracy`.
 //!
-//! Default run (about 20 s on 2 cores): `cargo test -p polylight-validation --test accuracy`.
-//! Thorough run, printing the full report:
+//! Default run (18 s on 2 cores, optimised test profile):
+//! `cargo test -p polylight-validation --test accuracy -- --nocapture`.
+//! Thorough run (about 5 minutes), printing the full report:
 //! `cargo test -p polylight-validation --release --test accuracy -- --ignored --nocapture`.
+//! The report also comes from `cargo run -p polylight-validation --release --example accuracy --
+//! [CONFIGS] [SAMPLES] [SEED]`.
 //!
 //! Without the published table (a clone has no `../shared`; `POLYLIGHT_PUBLISHED_TABLE` can
 //! point at it) the comparison is skipped with a message.

@@ -31,11 +31,15 @@ const ALPHAS: [f64; 7] = [0.02, 0.05, 0.1, 0.2, 0.4, 0.7, 1.0];
 const F0S: [f64; 3] = [0.04, 0.5, 1.0];
 
 /// `(theta_deg, albedo_bound, leak_bound, ltc_bound)`, relative. Measured worst values for the
-/// shipped table (albedo, leak, furnace): 0: 0.08%, 0.00%, 0.08%; 30: 0.06%, 1.7%, 1.7%;
-/// 45: 0.07%, 3.4%, 3.5%; 60: 0.27%, 5.5%, 5.6%; 70: 0.15%, 8.5%, 8.5%; 75: 0.24%, 10.2%, 10.3%;
-/// 80: 0.19%, 12.0%, 12.0%; 85: 0.35%, 14.6%, 14.7%; 88: 0.47%, 21.0%, 20.9%;
-/// 89: 4.9%, 25.2%, 25.2% (at 89 degrees alpha = 0.02 the albedo changes fast between the last
-/// two table rows and bilinear interpolation misses it).
+/// shipped table (cells fnv1a 0xf93810bc911ccd7a) as |T/A - 1| (largest |T - A| / sigma), leak,
+/// |S/A - 1|: 0: 0.36% (z 2.2), 0.0%, 0.36%; 30: 0.16% (1.9), 1.7%, 1.8%; 45: 0.14% (2.8), 3.4%,
+/// 3.6%; 60: 0.35% (8.8), 5.5%, 5.6%; 70: 0.36% (3.0), 8.5%, 8.5%; 75: 0.27% (7.0), 10.2%, 10.3%;
+/// 80: 0.35% (4.3), 12.0%, 12.0%; 85: 0.49% (9.3), 14.6%, 14.8%; 88: 0.38% (7.1), 21.0%, 20.9%;
+/// 89: 5.0% (112), 25.2%, 25.2%. Up to 45 degrees the table's albedo is within noise; the
+/// relative figures there come from the small albedo at f0 = 0.04. At 89 degrees and
+/// alpha = 0.02 the albedo changes fast between the last two table rows and bilinear
+/// interpolation misses it. (The published table, printed for comparison: albedo off by 1.0%
+/// at normal incidence, z = 52, and up to 5.3% at grazing; leak 17.2% at 88 and 18.5% at 89.)
 const BOUNDS: [(f64, f64, f64, f64); 10] = [
     (0.0, 0.001, 0.0001, 0.001),
     (30.0, 0.001, 0.019, 0.019),
@@ -116,14 +120,18 @@ fn furnace_grid(table: &LtcTable) -> Vec<Cell> {
 
 /// Per view angle: worst relative albedo error, leak and furnace error, printed as a table.
 fn summarise(name: &str, cells: &[Cell]) {
-    println!("{name}: worst over alpha and f0 of |T/A - 1| (table albedo), 1 - m (LTC leak), |S/A - 1| (furnace)");
+    println!(
+        "{name}: worst over alpha and f0 of |T/A - 1| (table albedo; z = |T - A| / sigma), 1 - m (LTC leak), \
+         |S/A - 1| (furnace)"
+    );
     for b in BOUNDS {
         let row: Vec<&Cell> = cells.iter().filter(|c| c.theta == b.0).collect();
         let worst = |f: &dyn Fn(&Cell) -> f64| row.iter().map(|c| f(c)).fold(0.0f64, f64::max);
         println!(
-            "  theta {:>4}: albedo {:>7.3}%  leak {:>7.3}%  furnace {:>7.3}%",
+            "  theta {:>4}: albedo {:>7.3}% (max z {:>5.1})  leak {:>7.3}%  furnace {:>7.3}%",
             b.0,
             100.0 * worst(&|c| (c.table_albedo / c.albedo - 1.0).abs()),
+            worst(&|c| (c.table_albedo - c.albedo).abs() / c.sigma),
             100.0 * worst(&|c| 1.0 - c.furnace / c.table_albedo),
             100.0 * worst(&|c| (c.furnace / c.albedo - 1.0).abs())
         );

@@ -23,5 +23,8 @@ fn main() {
             }
         }
     }
-    println!("worst |difference| of norm or fresnel at n = {n}: {:.2e} (alpha {:.4}, cos theta {:.4})", worst.0, worst.1, worst.2);
+    println!(
+        "worst |difference| of norm or fresnel at n = {n}: {:.2e} (alpha {:.4}, cos theta {:.4})",
+        worst.0, worst.1, worst.2
+    );
 }

@@ -66,6 +66,8 @@ pub struct Polygon {
     vertices: [DVec3; MAX_VERTICES],
     len: usize,
     normal: DVec3,
+    /// The power of two the stored vertices were multiplied by.
+    scale: f64,
 }
 
 impl Polygon {
@@ -111,12 +113,16 @@ impl Polygon {
             .enumerate()
             .fold((0, 0.0), |best, (i, d)| if d > best.1 { (i, d) } else { best });
         if distance > tolerance {
-            return Err(PolygonError::NotPlanar { index, distance: distance / half / rest, tolerance: tolerance / half / rest });
+            return Err(PolygonError::NotPlanar {
+                index,
+                distance: distance / half / rest,
+                tolerance: tolerance / half / rest,
+            });
         }
         if let Some((first, second)) = crossing_edges(vertices, normal) {
             return Err(PolygonError::SelfIntersecting { first, second });
         }
-        Ok(Self { vertices: stored, len, normal })
+        Ok(Self { vertices: stored, len, normal, scale: half * rest })
     }
 
     /// The vertices, in the order given, scaled by a power of two (see [`Polygon::new`]).
@@ -135,6 +141,12 @@ impl Polygon {
     /// side the normal points to.
     #[must_use]
     pub fn origin_side(&self) -> f64 {
+        self.scaled_origin_side() / self.scale
+    }
+
+    /// [`Polygon::origin_side`] in the stored (scaled) units: the same sign, never
+    /// underflowing.
+    fn scaled_origin_side(&self) -> f64 {
         let centroid = self.vertices().iter().copied().sum::<DVec3>() / self.len as f64;
         -centroid.dot(self.normal)
     }
@@ -167,7 +179,12 @@ fn crossing_edges(vertices: &[DVec3], normal: DVec3) -> Option<(usize, usize)> {
             }
             let (a, b, c, d) = (p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]);
             let (o1, o2, o3, o4) = (orient(a, b, c), orient(a, b, d), orient(c, d, a), orient(c, d, b));
-            let proper = (o1 > 0.0) != (o2 > 0.0) && (o3 > 0.0) != (o4 > 0.0) && o1 != 0.0 && o2 != 0.0 && o3 != 0.0 && o4 != 0.0;
+            let proper = (o1 > 0.0) != (o2 > 0.0)
+                && (o3 > 0.0) != (o4 > 0.0)
+                && o1 != 0.0
+                && o2 != 0.0
+                && o3 != 0.0
+                && o4 != 0.0;
             let touching = (o1 == 0.0 && on_segment(a, b, c))
                 || (o2 == 0.0 && on_segment(a, b, d))
                 || (o3 == 0.0 && on_segment(c, d, a))
@@ -225,7 +242,7 @@ pub fn form_factor(polygon: &Polygon, sides: Sides) -> f64 {
 /// light entirely below the horizon gives exactly 0.
 #[must_use]
 pub fn transformed_form_factor(polygon: &Polygon, sides: Sides, m_inv: DMat3, clip_horizon_first: bool) -> f64 {
-    let side = polygon.origin_side();
+    let side = polygon.scaled_origin_side();
     if side == 0.0 || (sides == Sides::One && side < 0.0) {
         return 0.0;
     }

@@ -26,7 +26,12 @@ fn shipped_table_refits_to_its_values() {
                 let (s, r) = (shipped.m_inv[k], refit.m_inv[k]);
                 assert!((s - r).abs() <= 1e-4 * (1.0 + s.abs()), "cell a={a} t={t} m_inv[{k}]: shipped {s}, refit {r}");
             }
-            assert!((shipped.norm - refit.norm).abs() < 1e-6, "cell a={a} t={t} norm: {} vs {}", shipped.norm, refit.norm);
+            assert!(
+                (shipped.norm - refit.norm).abs() < 1e-6,
+                "cell a={a} t={t} norm: {} vs {}",
+                shipped.norm,
+                refit.norm
+            );
             assert!((shipped.fresnel - refit.fresnel).abs() < 1e-6, "cell a={a} t={t} fresnel");
         }
     }
@@ -83,7 +88,14 @@ fn albedo_terms_are_converged() {
             let fine = lobe_albedo_grid(ggx, view(cos_theta), 4096, 256);
             let dn = (coarse.norm - fine.norm).abs();
             let df = (coarse.fresnel - fine.fresnel).abs();
-            assert!(dn < 2.5e-4 && df < 2.5e-4, "alpha {alpha} cos {cos_theta}: norm {} vs {}, fresnel {} vs {}", coarse.norm, fine.norm, coarse.fresnel, fine.fresnel);
+            assert!(
+                dn < 2.5e-4 && df < 2.5e-4,
+                "alpha {alpha} cos {cos_theta}: norm {} vs {}, fresnel {} vs {}",
+                coarse.norm,
+                fine.norm,
+                coarse.fresnel,
+                fine.fresnel
+            );
             assert!(coarse.norm <= 1.0 + 1e-9 && coarse.fresnel <= coarse.norm + 1e-12);
         }
     }

@@ -5,8 +5,8 @@
 mod common;
 
 use common::{
-    Chi2Config, assert_chi2_accepts, assert_chi2_rejects, chi2_p_value, chi2_test, composite, gamma_q,
-    gauss_legendre, graded_breaks, integrate_sphere, ln_gamma,
+    Chi2Config, assert_chi2_accepts, assert_chi2_rejects, chi2_p_value, chi2_test, composite, gamma_q, gauss_legendre,
+    graded_breaks, integrate_sphere, ln_gamma,
 };
 use glam::{DMat3, DVec2, DVec3};
 use polylight::brdf::{Ggx, schlick_weight};
@@ -29,7 +29,11 @@ fn harness_ln_gamma_matches_factorials_and_sqrt_pi() {
     for n in 1..=30u32 {
         // Gamma(n) = (n - 1)!
         let got = ln_gamma(f64::from(n));
-        assert!((got - factorial.ln()).abs() <= 1e-13 * factorial.ln().abs().max(1.0), "ln Gamma({n}) = {got}, want {}", factorial.ln());
+        assert!(
+            (got - factorial.ln()).abs() <= 1e-13 * factorial.ln().abs().max(1.0),
+            "ln Gamma({n}) = {got}, want {}",
+            factorial.ln()
+        );
         factorial *= f64::from(n);
     }
     let half = ln_gamma(0.5);
@@ -80,8 +84,12 @@ fn harness_chi2_p_value_matches_published_critical_values() {
 fn harness_detects_wrong_pdf() {
     let v = view(45.0);
     let (right, wrong) = (Ggx::new(0.3), Ggx::new(0.33));
-    let out = chi2_test(&ggx_config(0.3, 45.0, 200_000, 99), |u| right.sample_l(v, u).normalize(), |l| wrong.pdf_l(v, l));
-    println!("negative control (alpha 0.33 pdf): statistic {:.0}, dof {}, p {:.2e}", out.statistic, out.dof, out.p_value);
+    let out =
+        chi2_test(&ggx_config(0.3, 45.0, 200_000, 99), |u| right.sample_l(v, u).normalize(), |l| wrong.pdf_l(v, l));
+    println!(
+        "negative control (alpha 0.33 pdf): statistic {:.0}, dof {}, p {:.2e}",
+        out.statistic, out.dof, out.p_value
+    );
     assert_chi2_rejects("alpha 0.3 sampler vs alpha 0.33 pdf", &out);
     let mirrored = chi2_test(
         &ggx_config(0.3, 45.0, 200_000, 98),
@@ -164,7 +172,11 @@ fn lambda_g1_g2_hand_values() {
         ("G1 at normal incidence", Ggx::new(0.7).g1(DVec3::Z), 1.0),
         ("G2 at normal incidence", Ggx::new(0.7).g2(DVec3::Z, DVec3::Z), 1.0),
         // Accuracy of the cancellation-free form: x = alpha^2 tan^2 = 1e-8 * 1e-6, Lambda = x/4 (1 - x/4 ...).
-        ("Lambda(alpha 1e-4, 1 mrad)", Ggx::new(1e-4).lambda(DVec3::new(1e-3, 0.0, 1.0)), 1e-14 / 4.0 * (1.0 - 1e-14 / 4.0)),
+        (
+            "Lambda(alpha 1e-4, 1 mrad)",
+            Ggx::new(1e-4).lambda(DVec3::new(1e-3, 0.0, 1.0)),
+            1e-14 / 4.0 * (1.0 - 1e-14 / 4.0),
+        ),
     ];
     for (name, got, want) in cases {
         assert!((got - want).abs() <= 4.0 * f64::EPSILON * want.abs(), "{name}: got {got:.17e}, want {want:.17e}");
@@ -260,7 +272,11 @@ fn d_projected_area_is_one() {
         // The rule is exact to rounding (the same rule on the exact D gives 1 within 1e-15), so
         // anything beyond ~1e-13 is an error of D (see `d_is_accurate_near_a_narrow_peak`).
         println!("alpha {alpha:7}: ∫ D cos = 1 {:+.2e}", sum - 1.0);
-        assert!((sum - 1.0).abs() <= 1e-13, "alpha {alpha}: ∫ D(m) m.z dm = {sum:.16}, want 1 (error {:.1e})", sum - 1.0);
+        assert!(
+            (sum - 1.0).abs() <= 1e-13,
+            "alpha {alpha}: ∫ D(m) m.z dm = {sum:.16}, want 1 (error {:.1e})",
+            sum - 1.0
+        );
     }
 }
 
@@ -269,11 +285,7 @@ fn visible_phi_max(v: DVec3, theta: f64) -> f64 {
     let (st, ct) = theta.sin_cos();
     let sv = (v.x * v.x + v.y * v.y).sqrt();
     // V.m = sv st cos phi + v.z ct > 0.
-    if sv * st <= v.z * ct {
-        PI
-    } else {
-        (-(v.z * ct) / (sv * st)).clamp(-1.0, 1.0).acos()
-    }
+    if sv * st <= v.z * ct { PI } else { (-(v.z * ct) / (sv * st)).clamp(-1.0, 1.0).acos() }
 }
 
 /// `∫ D_V(m) dm = 1` (`pdf_wm`). Integrated over the region `V.m > 0` exactly (the azimuth
@@ -287,12 +299,12 @@ fn pdf_wm_integrates_to_one() {
         let g = Ggx::new(alpha);
         for deg in [0.0, 30.0, 45.0, 80.0, 89.0] {
             let v = view(deg);
-            // Panels graded toward the peak at theta = 0, split where V.m = 0 starts to cut
-            // the azimuth range (theta = 90 deg - theta_v).
-            let thetas = composite(
-                &graded_breaks(0.0, FRAC_PI_2, 32, &[(0.0, alpha / 8.0)], &[FRAC_PI_2 - deg.to_radians()]),
-                &rule,
-            );
+            // Panels graded toward the peak at theta = 0, and toward theta* = 90 deg - theta_v
+            // where V.m = 0 starts to cut the azimuth range (phi_max has a square-root onset
+            // there). With D computed without cancellation this rule gives 1 within 3e-15.
+            let kink = FRAC_PI_2 - deg.to_radians();
+            let thetas =
+                composite(&graded_breaks(0.0, FRAC_PI_2, 32, &[(0.0, alpha / 8.0), (kink, 1e-7)], &[kink]), &rule);
             let mut sum = 0.0;
             for &(theta, wt) in &thetas {
                 let phi_max = visible_phi_max(v, theta);
@@ -336,7 +348,11 @@ fn pdf_l_integrates_to_one_over_sphere() {
             let sum = integrate_sphere(&DMat3::IDENTITY, &thetas, &phis, 12, |l| g.pdf_l(v, l));
             println!("alpha {alpha:5}, view {deg:2} deg: ∫ pdf_l = 1 {:+.2e}", sum - 1.0);
             // With D written without cancellation this rule gives 1 within 1e-13 at alpha = 1e-3.
-            assert!((sum - 1.0).abs() <= 1e-12, "alpha {alpha}, view {deg} deg: ∫ pdf_l dL = {sum:.16}, want 1 (error {:.1e})", sum - 1.0);
+            assert!(
+                (sum - 1.0).abs() <= 1e-12,
+                "alpha {alpha}, view {deg} deg: ∫ pdf_l dL = {sum:.16}, want 1 (error {:.1e})",
+                sum - 1.0
+            );
         }
     }
 }
@@ -437,7 +453,11 @@ fn sample_l_matches_pdf_l_chi_square() {
             seed += 1;
             let g = Ggx::new(alpha);
             let v = view(deg);
-            let out = chi2_test(&ggx_config(alpha, deg, 1_000_000, seed), |u| g.sample_l(v, u).normalize(), |l| g.pdf_l(v, l));
+            let out = chi2_test(
+                &ggx_config(alpha, deg, 1_000_000, seed),
+                |u| g.sample_l(v, u).normalize(),
+                |l| g.pdf_l(v, l),
+            );
             println!(
                 "sample_l alpha {alpha:4}, view {deg:2} deg: chi2 {:8.1}, dof {:3}, p {:.3}, pooled {}, mass 1{:+.1e}, quadrature discrepancy {:.2e} samples",
                 out.statistic,

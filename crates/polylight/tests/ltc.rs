@@ -113,7 +113,11 @@ fn eval_integrates_to_one() {
         // Nothing outside the support.
         let pole = support_pole(&ltc);
         for k in 0..100 {
-            let w = common::direction(&frame_with_pole(pole), FRAC_PI_2 + 1e-9 + 1.5 * f64::from(k) / 100.0, 0.37 * f64::from(k));
+            let w = common::direction(
+                &frame_with_pole(pole),
+                FRAC_PI_2 + 1e-9 + 1.5 * f64::from(k) / 100.0,
+                0.37 * f64::from(k),
+            );
             assert_eq!(ltc.eval(w), 0.0, "{name}: D({w:?}) outside the support is not 0");
         }
     }
@@ -132,9 +136,15 @@ fn identity_is_the_clamped_cosine_and_scale_does_not_matter() {
             .normalize();
         // Equal up to the rounding of |w| = 1 (eval divides by |w|^4).
         let (ltc_d, cosine) = (Ltc::IDENTITY.eval(w), Lambert.eval_cos(w));
-        assert!((ltc_d - cosine).abs() <= 8.0 * f64::EPSILON * cosine, "identity LTC at {w:?}: {ltc_d:e} vs cos/pi {cosine:e}");
+        assert!(
+            (ltc_d - cosine).abs() <= 8.0 * f64::EPSILON * cosine,
+            "identity LTC at {w:?}: {ltc_d:e} vs cos/pi {cosine:e}"
+        );
         let (da, db, dc) = (a.eval(w), b.eval(w), c.eval(w));
-        assert!((da - db).abs() <= 1e-13 * da && (da - dc).abs() <= 1e-13 * da, "scaled M changes D({w:?}): {da} {db} {dc}");
+        assert!(
+            (da - db).abs() <= 1e-13 * da && (da - dc).abs() <= 1e-13 * da,
+            "scaled M changes D({w:?}): {da} {db} {dc}"
+        );
     }
 }
 
@@ -146,10 +156,16 @@ fn from_m_inv_rejects_bad_matrices() {
     nan.y_axis.z = f64::NAN;
     let mut inf = DMat3::IDENTITY;
     inf.z_axis.x = f64::INFINITY;
-    for (name, m) in [("zero", DMat3::ZERO), ("rank 2", rank2), ("mirror", mirror), ("NaN entry", nan), ("inf entry", inf)] {
+    for (name, m) in
+        [("zero", DMat3::ZERO), ("rank 2", rank2), ("mirror", mirror), ("NaN entry", nan), ("inf entry", inf)]
+    {
         let err = Ltc::from_m_inv(m).expect_err(name);
         let det = m.determinant();
-        assert!(err.0 == det || (err.0.is_nan() && det.is_nan()), "{name}: error carries det {} instead of {det}", err.0);
+        assert!(
+            err.0 == det || (err.0.is_nan() && det.is_nan()),
+            "{name}: error carries det {} instead of {det}",
+            err.0
+        );
         assert!(err.to_string().contains(&format!("{det}")), "{name}: message {err} does not name det {det}");
         // From M: a singular or mirroring M must fail the same way.
         assert!(Ltc::from_m(m).is_err(), "{name}: from_m accepted it");
@@ -232,7 +248,10 @@ fn sampling_d_has_zero_variance() {
             assert_eq!(d / p, 1.0, "{name}: eval / pdf = {} at {w:?}", d / p);
             let wo = Lambert.sample(u);
             let want = wo.z / PI * det_m_inv * (m * wo).length().powi(3);
-            assert!((d - want).abs() <= 1e-12 * want, "{name}: D(sample) = {d:e}, change of variables gives {want:e} (u = {u:?})");
+            assert!(
+                (d - want).abs() <= 1e-12 * want,
+                "{name}: D(sample) = {d:e}, change of variables gives {want:e} (u = {u:?})"
+            );
         }
     }
 }
@@ -261,7 +280,7 @@ fn lights() -> Vec<Light> {
             kernel: DVec3::new(0.3, 0.0, 1.0),
         },
         Light {
-            // Vertical, facing the origin (-x normal seen from +x... normal points to -x).
+            // In the plane x = 1, wound so that its normal is -x, toward the origin.
             name: "triangle across the horizon",
             vertices: vec![DVec3::new(1.0, -1.0, -0.6), DVec3::new(1.0, 0.2, 1.3), DVec3::new(1.0, 1.1, -0.2)],
             kernel: DVec3::new(1.0, 0.1, 0.2),
@@ -270,7 +289,9 @@ fn lights() -> Vec<Light> {
             name: "L-shape, tilted, clipped",
             vertices: [(0.0, 0.0), (2.0, 0.0), (2.0, 0.8), (0.8, 0.8), (0.8, 2.0), (0.0, 2.0)]
                 .iter()
-                .map(|&(a, b)| DVec3::new(-1.0, -0.6, -0.4) + a * DVec3::new(0.0, 1.0, 0.0) + b * DVec3::new(0.3, 0.0, 0.9))
+                .map(|&(a, b)| {
+                    DVec3::new(-1.0, -0.6, -0.4) + a * DVec3::new(0.0, 1.0, 0.0) + b * DVec3::new(0.3, 0.0, 0.9)
+                })
                 .collect(),
             kernel: DVec3::new(-1.0, -0.6, -0.4) + 0.4 * DVec3::new(0.0, 1.0, 0.0) + 0.4 * DVec3::new(0.3, 0.0, 0.9),
         },
@@ -384,9 +405,11 @@ fn hemisphere_masses_have_the_closed_form() {
         println!("{name:20}: upper mass {upper:.9}, integral 1{:+.1e} (relative)", got_upper / upper - 1.0);
         // The finite square misses elevations below about 1/h = 1e-12 rad: the deficit was
         // measured to scale exactly as 1/h (0.88 / h for one random lobe, h = 1e2 to 1e12).
-        for (what, got, want) in
-            [("upper", got_upper, upper), ("upper, clipped first", got_upper_clipped, upper), ("lower", got_lower, lower)]
-        {
+        for (what, got, want) in [
+            ("upper", got_upper, upper),
+            ("upper, clipped first", got_upper_clipped, upper),
+            ("lower", got_lower, lower),
+        ] {
             assert!((got - want).abs() <= 1e-10, "{name}: {what} mass {got:.15}, closed form {want:.15}");
         }
         assert_eq!(ltc.integrate_above_horizon(&bottom, Sides::Two), 0.0, "{name}: lower light above the horizon");

@@ -74,11 +74,21 @@ fn fast_edge_integral_error_over_all_angles() {
             // The documented clamp: theta/sin is replaced by 2 pi (0.5 / sqrt(1e-7) - v).
             let want = TAU * theta_over_sin_fast(x) * b.y;
             assert!((fast.z - want).abs() <= 1e-15 * want.abs(), "clamped value at {t}: {} vs {want}", fast.z);
-            assert!(fast.z.is_finite() && fast.z > 0.0 && fast.z <= exact.z, "clamped edge at {t}: fast {} exact {}", fast.z, exact.z);
+            assert!(
+                fast.z.is_finite() && fast.z > 0.0 && fast.z <= exact.z,
+                "clamped edge at {t}: fast {} exact {}",
+                fast.z,
+                exact.z
+            );
         }
     }
-    println!("fast edge integral: worst relative error {worst_fit:.4e} at theta = {worst_fit_at:.1e}; within the clamp {worst_clamped:.3}");
-    assert!(worst_fit <= 1.5e-6, "fast edge integral: relative error {worst_fit:e} at theta {worst_fit_at} exceeds 1.5e-6");
+    println!(
+        "fast edge integral: worst relative error {worst_fit:.4e} at theta = {worst_fit_at:.1e}; within the clamp {worst_clamped:.3}"
+    );
+    assert!(
+        worst_fit <= 1.5e-6,
+        "fast edge integral: relative error {worst_fit:e} at theta {worst_fit_at} exceeds 1.5e-6"
+    );
     assert!(worst_clamped > 0.99, "the clamp region should reach antipodal edges: worst {worst_clamped}");
     // Exactly opposite and exactly equal vertices give 0 in both.
     for (a, b) in [(DVec3::X, -DVec3::X), (DVec3::Y, DVec3::Y)] {
@@ -111,11 +121,15 @@ fn exact_edge_integral_is_accurate_for_nearly_parallel_and_opposite_vertices() {
     for k in 10..=50 {
         let e = 2f64.powi(-k);
         let t = e * 5f64.sqrt() / 3.0;
-        for (name, b, theta) in [("parallel", a + e * d, atan_series(t)), ("opposite", -a + e * d, PI - atan_series(t))] {
+        for (name, b, theta) in [("parallel", a + e * d, atan_series(t)), ("opposite", -a + e * d, PI - atan_series(t))]
+        {
             let got = edge_integral_exact(a, b);
             let want = dir * theta;
             let err = (got - want).length() / want.length();
-            assert!(err <= 4.0 * f64::EPSILON, "nearly {name}, offset 2^-{k}: {got:?} vs {want:?} (relative error {err:.1e})");
+            assert!(
+                err <= 4.0 * f64::EPSILON,
+                "nearly {name}, offset 2^-{k}: {got:?} vs {want:?} (relative error {err:.1e})"
+            );
         }
     }
 }
@@ -183,7 +197,10 @@ fn overhead_rectangles_match_the_corner_formula() {
         let two = form_factor(&p, Sides::Two);
         let err = (one - want).abs() / want;
         println!("rectangle [{x0}, {x1}] x [{y0}, {y1}] at {h}: F = {want:.12e}, relative error {err:.1e}");
-        assert!(err <= 1e-12, "rectangle [{x0}, {x1}] x [{y0}, {y1}] at {h}: form factor {one:.15e}, corner formula {want:.15e}");
+        assert!(
+            err <= 1e-12,
+            "rectangle [{x0}, {x1}] x [{y0}, {y1}] at {h}: form factor {one:.15e}, corner formula {want:.15e}"
+        );
         assert_eq!(one, two, "facing light: one- and two-sided differ");
         // Seen from the origin this contour is counter-clockwise (the light faces the origin),
         // so its vector form factor points away from the light: F.z = -(form factor).
@@ -206,7 +223,10 @@ fn small_distant_light_matches_area_quadrature() {
     let want = form_factor_by_area(&v, DVec3::new(5.05, -6.975, 1.0));
     let err = (got - want).abs() / want;
     println!("small distant light: F = {want:.6e}, relative error {err:.1e}");
-    assert!(err <= 3e-11, "small distant light: form factor {got:.16e}, area quadrature {want:.16e} (relative error {err:.1e})");
+    assert!(
+        err <= 3e-11,
+        "small distant light: form factor {got:.16e}, area quadrature {want:.16e} (relative error {err:.1e})"
+    );
 }
 
 /// The vector form factor of a square centred on an arbitrary axis `d` at distance 1 points
@@ -327,7 +347,10 @@ fn every_clipping_sign_pattern_matches_area_quadrature() {
                 }
                 let err = (one - want).abs() / want;
                 worst = worst.max(err);
-                assert!(err <= 1e-10, "{what}: form factor {one:.15}, area quadrature {want:.15} (relative error {err:.1e})");
+                assert!(
+                    err <= 1e-10,
+                    "{what}: form factor {one:.15}, area quadrature {want:.15} (relative error {err:.1e})"
+                );
                 assert_eq!(one, two, "{what}: facing light, one- and two-sided differ");
                 let back = polygon(&reversed(&star.vertices));
                 assert_eq!(form_factor(&back, Sides::One), 0.0, "{what}: reversed one-sided light");
@@ -372,7 +395,10 @@ fn non_convex_lights_match_area_quadrature() {
                 }
                 let err = (got - want).abs() / want;
                 worst = worst.max(err);
-                assert!(err <= 1e-10, "{what}: form factor {got:.15}, area quadrature {want:.15} (relative error {err:.1e})");
+                assert!(
+                    err <= 1e-10,
+                    "{what}: form factor {got:.15}, area quadrature {want:.15} (relative error {err:.1e})"
+                );
                 let back = form_factor(&polygon(&reversed(&vertices)), Sides::Two);
                 assert!((back - got).abs() <= 2e-15, "{what}: reversed two-sided {back:.17} vs {got:.17}");
             }
@@ -392,26 +418,55 @@ fn sidedness() {
     let back = form_factor(&q, Sides::Two);
     assert!((back - facing).abs() <= 1e-15, "reversed winding, two-sided: {back:.17} vs {facing:.17}");
     // The same through the LTC path, with a non-trivial matrix.
-    let ltc = Ltc::from_m(DMat3::from_cols(DVec3::new(0.5, 0.0, 0.1), DVec3::Y, DVec3::new(0.3, 0.0, 1.0))).expect("ok");
+    let ltc =
+        Ltc::from_m(DMat3::from_cols(DVec3::new(0.5, 0.0, 0.1), DVec3::Y, DVec3::new(0.3, 0.0, 1.0))).expect("ok");
     let i = ltc.integrate(&p, Sides::One);
-    assert!(i > 0.0);
+    assert!(i > 0.0, "LTC integral of a facing light: {i}");
     assert_eq!(ltc.integrate(&q, Sides::One), 0.0);
     assert_eq!(ltc.integrate_above_horizon(&q, Sides::One), 0.0);
     let i_back = ltc.integrate(&q, Sides::Two);
     assert!((i_back - i).abs() <= 1e-15, "LTC, reversed two-sided: {i_back:.17} vs {i:.17}");
-    // origin_side: the signed distance of the origin from the plane, positive in front.
-    assert!((p.origin_side() - 1.3).abs() <= 1e-15, "origin_side {}", p.origin_side());
-    assert!((q.origin_side() + 1.3).abs() <= 1e-15, "origin_side {}", q.origin_side());
+}
+
+/// `origin_side` is documented as the signed distance of the shading point from the light's
+/// plane, positive on the emitting side, for any scale of the input.
+#[test]
+fn origin_side_is_the_signed_distance() {
+    for (h, scale) in [(1.3, 1.0), (0.3, 1.0), (2.0, 1.0), (1.3, 1e-3), (1.3, 1e6)] {
+        let front = overhead(-0.7 * scale, 0.9 * scale, -0.4 * scale, 1.1 * scale, h * scale);
+        let (p, q) = (polygon(&front), polygon(&reversed(&front)));
+        let d = h * scale;
+        assert!(
+            (p.origin_side() - d).abs() <= 1e-15 * d,
+            "light at height {d}: origin_side {}, want {d}",
+            p.origin_side()
+        );
+        assert!(
+            (q.origin_side() + d).abs() <= 1e-15 * d,
+            "reversed light at height {d}: origin_side {}, want -{d}",
+            q.origin_side()
+        );
+    }
 }
 
 #[test]
 fn lights_below_the_horizon_give_exactly_zero() {
     let below = [
-        vec![DVec3::new(-1.0, -1.0, -0.5), DVec3::new(1.0, -1.0, -0.5), DVec3::new(1.0, 1.0, -0.5), DVec3::new(-1.0, 1.0, -0.5)],
+        vec![
+            DVec3::new(-1.0, -1.0, -0.5),
+            DVec3::new(1.0, -1.0, -0.5),
+            DVec3::new(1.0, 1.0, -0.5),
+            DVec3::new(-1.0, 1.0, -0.5),
+        ],
         // Tilted, one vertex touching the horizon.
         vec![DVec3::new(0.0, 2.0, 0.0), DVec3::new(1.0, 2.0, -1.0), DVec3::new(-1.0, 2.0, -1.0)],
         // An edge lying on the horizon.
-        vec![DVec3::new(-1.0, 2.0, 0.0), DVec3::new(1.0, 2.0, 0.0), DVec3::new(1.0, 1.0, -1.0), DVec3::new(-1.0, 1.0, -1.0)],
+        vec![
+            DVec3::new(-1.0, 2.0, 0.0),
+            DVec3::new(1.0, 2.0, 0.0),
+            DVec3::new(1.0, 1.0, -1.0),
+            DVec3::new(-1.0, 1.0, -1.0),
+        ],
     ];
     let ltc = Ltc::from_m(DMat3::from_cols(DVec3::X, DVec3::Y, DVec3::new(3.0, 0.0, 0.2))).expect("ok");
     for v in below {
@@ -432,15 +487,31 @@ fn lights_below_the_horizon_give_exactly_zero() {
 fn lights_whose_plane_contains_the_origin_give_zero() {
     let lights = [
         // The plane x = 0, surrounding the origin.
-        vec![DVec3::new(0.0, -1.0, -1.0), DVec3::new(0.0, 1.0, -1.0), DVec3::new(0.0, 1.0, 1.0), DVec3::new(0.0, -1.0, 1.0)],
+        vec![
+            DVec3::new(0.0, -1.0, -1.0),
+            DVec3::new(0.0, 1.0, -1.0),
+            DVec3::new(0.0, 1.0, 1.0),
+            DVec3::new(0.0, -1.0, 1.0),
+        ],
         // x = 0, off to the side.
         vec![DVec3::new(0.0, 1.0, 0.2), DVec3::new(0.0, 2.0, 0.2), DVec3::new(0.0, 2.0, 1.0)],
         // The tilted plane x = z, surrounding the origin.
-        vec![DVec3::new(-1.0, -1.0, -1.0), DVec3::new(1.0, -1.0, 1.0), DVec3::new(1.0, 1.0, 1.0), DVec3::new(-1.0, 1.0, -1.0)],
+        vec![
+            DVec3::new(-1.0, -1.0, -1.0),
+            DVec3::new(1.0, -1.0, 1.0),
+            DVec3::new(1.0, 1.0, 1.0),
+            DVec3::new(-1.0, 1.0, -1.0),
+        ],
         // The horizon plane itself.
-        vec![DVec3::new(-1.0, -1.0, 0.0), DVec3::new(1.0, -1.0, 0.0), DVec3::new(1.0, 1.0, 0.0), DVec3::new(-1.0, 1.0, 0.0)],
+        vec![
+            DVec3::new(-1.0, -1.0, 0.0),
+            DVec3::new(1.0, -1.0, 0.0),
+            DVec3::new(1.0, 1.0, 0.0),
+            DVec3::new(-1.0, 1.0, 0.0),
+        ],
     ];
-    let ltc = Ltc::from_m(DMat3::from_cols(DVec3::new(0.4, 0.0, 0.0), DVec3::Y, DVec3::new(0.5, 0.0, 1.0))).expect("ok");
+    let ltc =
+        Ltc::from_m(DMat3::from_cols(DVec3::new(0.4, 0.0, 0.0), DVec3::Y, DVec3::new(0.5, 0.0, 1.0))).expect("ok");
     for v in lights {
         let p = polygon(&v);
         assert_eq!(p.origin_side(), 0.0, "{v:?}: the origin should be exactly on the plane");
@@ -463,7 +534,8 @@ fn polygon_new_reports_what_is_wrong() {
 
     assert_eq!(err(&tri[..2]), PolygonError::VertexCount(2));
     assert_eq!(err(&[]), PolygonError::VertexCount(0));
-    let ring: Vec<DVec3> = (0..17).map(|k| DVec3::new((f64::from(k) * 0.3).cos(), (f64::from(k) * 0.3).sin(), 1.0)).collect();
+    let ring: Vec<DVec3> =
+        (0..17).map(|k| DVec3::new((f64::from(k) * 0.3).cos(), (f64::from(k) * 0.3).sin(), 1.0)).collect();
     assert_eq!(err(&ring), PolygonError::VertexCount(17));
     assert!(err(&ring).to_string().contains("17"), "message: {}", err(&ring));
     assert!(Polygon::new(&ring[..MAX_VERTICES]).is_ok(), "16 vertices must be accepted");
@@ -482,7 +554,8 @@ fn polygon_new_reports_what_is_wrong() {
         assert!(e.to_string().contains(&format!("vertex {index}")), "message does not name vertex {index}: {e}");
     }
 
-    let collinear = [DVec3::new(0.0, 0.0, 1.0), DVec3::new(1.0, 1.0, 1.0), DVec3::new(2.0, 2.0, 1.0), DVec3::new(3.0, 3.0, 1.0)];
+    let collinear =
+        [DVec3::new(0.0, 0.0, 1.0), DVec3::new(1.0, 1.0, 1.0), DVec3::new(2.0, 2.0, 1.0), DVec3::new(3.0, 3.0, 1.0)];
     assert_eq!(err(&collinear), PolygonError::Degenerate);
     assert_eq!(err(&[DVec3::ONE; 4]), PolygonError::Degenerate, "coincident vertices");
     assert_eq!(err(&[tri[0], tri[1], tri[1]]), PolygonError::Degenerate, "two coincident of three");
@@ -511,7 +584,8 @@ fn polygon_new_reports_what_is_wrong() {
 
     // A bow tie: edge 0 (vertices 0-1) crosses edge 2 (vertices 2-3).
     // (Asymmetric, so that its two lobes do not cancel to a zero Newell normal.)
-    let bow_tie = [DVec3::new(0.0, 0.0, 1.0), DVec3::new(2.0, 2.0, 1.0), DVec3::new(3.0, 0.0, 1.0), DVec3::new(0.0, 1.0, 1.0)];
+    let bow_tie =
+        [DVec3::new(0.0, 0.0, 1.0), DVec3::new(2.0, 2.0, 1.0), DVec3::new(3.0, 0.0, 1.0), DVec3::new(0.0, 1.0, 1.0)];
     let e = err(&bow_tie);
     assert_eq!(e, PolygonError::SelfIntersecting { first: 0, second: 2 });
     assert!(e.to_string().contains("edge 0") && e.to_string().contains("edge 2"), "message: {e}");
@@ -523,7 +597,11 @@ fn polygon_new_reports_what_is_wrong() {
         DVec3::new(1.0, 0.0, 1.0),
         DVec3::new(0.0, 2.0, 1.0),
     ];
-    assert!(matches!(err(&touching), PolygonError::SelfIntersecting { .. }), "vertex 3 touches edge 0: {:?}", err(&touching));
+    assert!(
+        matches!(err(&touching), PolygonError::SelfIntersecting { .. }),
+        "vertex 3 touches edge 0: {:?}",
+        err(&touching)
+    );
 }
 
 /// Every integral is scale invariant, and `Polygon::new` rescales by a power of two, so a
@@ -534,10 +612,15 @@ fn results_are_scale_invariant_over_the_whole_range() {
     // A convex quad in a tilted plane, crossing the horizon.
     let (o, e1, e2) = (DVec3::new(0.1, 0.3, 0.2), DVec3::new(1.0, 0.0, 0.3), DVec3::new(0.0, 1.0, -0.4));
     let v = [(-0.5, -0.4), (0.8, -0.6), (0.9, 0.7), (-0.4, 0.9)].map(|(a, b)| o + a * e1 + b * e2);
-    let ltc = Ltc::from_m(DMat3::from_cols(DVec3::new(0.4, 0.0, 0.1), DVec3::new(0.0, 0.7, 0.0), DVec3::new(0.5, 0.0, 1.0)))
-        .expect("ok");
+    let ltc =
+        Ltc::from_m(DMat3::from_cols(DVec3::new(0.4, 0.0, 0.1), DVec3::new(0.0, 0.7, 0.0), DVec3::new(0.5, 0.0, 1.0)))
+            .expect("ok");
     let base = polygon(&v);
-    let (f, i, j) = (form_factor(&base, Sides::Two), ltc.integrate(&base, Sides::Two), ltc.integrate_above_horizon(&base, Sides::Two));
+    let (f, i, j) = (
+        form_factor(&base, Sides::Two),
+        ltc.integrate(&base, Sides::Two),
+        ltc.integrate_above_horizon(&base, Sides::Two),
+    );
     assert!(f > 0.01 && i > 0.01 && j > 0.01, "{f} {i} {j}");
     for k in [2f64.powi(-1000), 2f64.powi(-60), 2f64.powi(40), 2f64.powi(1000)] {
         let p = polygon(&v.map(|x| x * k));
@@ -588,7 +671,7 @@ fn sixteen_gon_clipped_twice_stays_within_capacity() {
     let mut once = Contour::new();
     clip_to_upper_hemisphere(p.vertices(), &mut once);
     assert_eq!(once.len(), 24, "first clip");
-    assert!(once.points().iter().all(|q| q.z >= 0.0));
+    assert!(once.points().iter().all(|q| q.z >= 0.0), "clipped points below the horizon: {:?}", once.points());
 
     // An LTC whose horizon (last row of M^-1: (-0.05, -1/15, 1)) meets the light's plane in
     // the line z = 0.1 - 0.05 u: it cuts every tooth of the once-clipped sawtooth contour.

@@ -18,7 +18,12 @@ fn random_table(size: usize, seed: u64) -> LtcTable {
     let mut rng = Pcg64::seed_from_u64(seed);
     let cells = (0..size * size)
         .map(|_| TableEntry {
-            m_inv: [rng.random_range(0.1..2.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(0.1..2.0)],
+            m_inv: [
+                rng.random_range(0.1..2.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(0.1..2.0),
+            ],
             norm: rng.random_range(0.2..1.0),
             fresnel: rng.random_range(0.0..0.2),
         })
@@ -116,7 +121,9 @@ fn round_trip_is_exact() {
     assert_eq!(back.expect("read"), table);
     let missing = std::env::temp_dir().join("polylight-no-such-dir").join("t.pltc");
     match LtcTable::read(&missing) {
-        Err(e @ TableError::Io { .. }) => assert!(e.to_string().contains("t.pltc"), "message does not name the file: {e}"),
+        Err(e @ TableError::Io { .. }) => {
+            assert!(e.to_string().contains("t.pltc"), "message does not name the file: {e}")
+        }
         other => panic!("reading a missing file: {other:?}"),
     }
 }
@@ -144,12 +151,18 @@ fn trailing_bytes_are_an_error() {
     for extra in [1usize, 4, 100] {
         let mut b = bytes.clone();
         b.extend(std::iter::repeat_n(0u8, extra));
-        assert!(matches!(LtcTable::from_bytes(&b), Err(TableError::TrailingBytes(n)) if n == extra), "{extra} trailing bytes");
+        {
+            let r = LtcTable::from_bytes(&b);
+            assert!(matches!(r, Err(TableError::TrailingBytes(n)) if n == extra), "{extra} trailing bytes: {r:?}");
+        }
     }
     // A provenance length one too small leaves one byte over.
     let len = u32_at(&bytes, 32);
     bytes = with_u32(&bytes, 32, len - 1);
-    assert!(matches!(LtcTable::from_bytes(&bytes), Err(TableError::TrailingBytes(1))), "short provenance length");
+    {
+        let r = LtcTable::from_bytes(&bytes);
+        assert!(matches!(r, Err(TableError::TrailingBytes(1))), "short provenance length: {r:?}");
+    }
 }
 
 /// Any byte changed after the header (provenance or cells), or in the checksum field itself,
@@ -181,22 +194,32 @@ fn bad_header_fields_are_named() {
     let bytes = random_table(8, 9).to_bytes();
     let mut b = bytes.clone();
     b[0] = b'X';
-    assert!(matches!(LtcTable::from_bytes(&b), Err(TableError::Magic(m)) if m == *b"XLTCTAB\0"), "bad magic");
+    {
+        let r = LtcTable::from_bytes(&b);
+        assert!(matches!(r, Err(TableError::Magic(m)) if m == *b"XLTCTAB\0"), "bad magic: {r:?}");
+    }
     for version in [0, 2, u32::MAX] {
-        assert!(
-            matches!(LtcTable::from_bytes(&with_u32(&bytes, 8, version)), Err(TableError::Version(v)) if v == version),
-            "version {version}"
-        );
+        {
+            let r = LtcTable::from_bytes(&with_u32(&bytes, 8, version));
+            assert!(matches!(r, Err(TableError::Version(v)) if v == version), "version {version}: {r:?}");
+        }
     }
     for size in [0, 7, 257, u32::MAX] {
         let e = LtcTable::from_bytes(&with_u32(&bytes, 12, size));
         assert!(matches!(e, Err(TableError::Size(s)) if s == u64::from(size)), "size {size}: {e:?}");
     }
     // A valid size that disagrees with the data is a length error.
-    assert!(matches!(LtcTable::from_bytes(&with_u32(&bytes, 12, 9)), Err(TableError::Truncated { .. })), "size 9");
-    for (at, value, what) in [(16, 5, "channels"), (16, 7, "channels"), (20, 0, "parametrisation"), (20, 2, "parametrisation")] {
+    {
+        let r = LtcTable::from_bytes(&with_u32(&bytes, 12, 9));
+        assert!(matches!(r, Err(TableError::Truncated { .. })), "size 9: {r:?}");
+    }
+    for (at, value, what) in
+        [(16, 5, "channels"), (16, 7, "channels"), (20, 0, "parametrisation"), (20, 2, "parametrisation")]
+    {
         match LtcTable::from_bytes(&with_u32(&bytes, at, value)) {
-            Err(e @ TableError::Layout(_)) => assert!(e.to_string().contains(&value.to_string()), "{what} {value}: {e}"),
+            Err(e @ TableError::Layout(_)) => {
+                assert!(e.to_string().contains(&value.to_string()), "{what} {value}: {e}")
+            }
             other => panic!("{what} {value}: {other:?}"),
         }
     }
@@ -208,7 +231,9 @@ fn bad_header_fields_are_named() {
 #[test]
 fn fit_parameters_in_the_header_are_checked() {
     let bytes = random_table(8, 10).to_bytes();
-    for (at, value, what) in [(24, 1e-3f32, "alpha clamp"), (28, 1e-2f32, "last row cos theta"), (24, f32::NAN, "alpha clamp")] {
+    for (at, value, what) in
+        [(24, 1e-3f32, "alpha clamp"), (28, 1e-2f32, "last row cos theta"), (24, f32::NAN, "alpha clamp")]
+    {
         let mut b = bytes.clone();
         b[at..at + 4].copy_from_slice(&value.to_le_bytes());
         let got = LtcTable::from_bytes(&b);
@@ -228,7 +253,10 @@ fn non_finite_cells_and_bad_provenance_are_named() {
         fix_crc(&mut b);
         match LtcTable::from_bytes(&b) {
             Err(e @ TableError::NotFinite { .. }) => {
-                assert!(matches!(e, TableError::NotFinite { cell: c, channel: k } if c == cell && k == channel), "{e:?}");
+                assert!(
+                    matches!(e, TableError::NotFinite { cell: c, channel: k } if c == cell && k == channel),
+                    "{e:?}"
+                );
                 assert!(e.to_string().contains(&format!("cell {cell} channel {channel}")), "message: {e}");
             }
             other => panic!("cell {cell} channel {channel} = {value}: {other:?}"),
@@ -237,22 +265,27 @@ fn non_finite_cells_and_bad_provenance_are_named() {
     let mut b = bytes.clone();
     b[HEADER_LEN] = 0xFF; // never valid in UTF-8
     fix_crc(&mut b);
-    assert!(matches!(LtcTable::from_bytes(&b), Err(TableError::Provenance)), "invalid UTF-8 provenance");
+    {
+        let r = LtcTable::from_bytes(&b);
+        assert!(matches!(r, Err(TableError::Provenance)), "invalid UTF-8 provenance: {r:?}");
+    }
 }
 
 #[test]
 fn ltc_table_new_validates() {
     let cell = TableEntry { m_inv: [1.0, 0.0, 0.0, 1.0], norm: 1.0, fresnel: 0.0 };
-    assert!(matches!(LtcTable::new(7, vec![cell; 49], String::new()), Err(TableError::Size(7))));
-    assert!(matches!(LtcTable::new(257, vec![cell; 257 * 257], String::new()), Err(TableError::Size(257))));
-    assert!(matches!(
-        LtcTable::new(8, vec![cell; 63], String::new()),
-        Err(TableError::CellCount { expected: 64, found: 63 })
-    ));
+    let e = LtcTable::new(7, vec![cell; 49], String::new());
+    assert!(matches!(e, Err(TableError::Size(7))), "size 7: {e:?}");
+    let e = LtcTable::new(257, vec![cell; 257 * 257], String::new());
+    assert!(matches!(e, Err(TableError::Size(257))), "size 257: {e:?}");
+    let e = LtcTable::new(8, vec![cell; 63], String::new());
+    assert!(matches!(e, Err(TableError::CellCount { expected: 64, found: 63 })), "63 cells: {e:?}");
     let mut cells = vec![cell; 64];
     cells[9].fresnel = f32::NAN;
-    assert!(matches!(LtcTable::new(8, cells, String::new()), Err(TableError::NotFinite { cell: 9, channel: 5 })));
-    assert!(LtcTable::new(8, vec![cell; 64], String::new()).is_ok());
+    let e = LtcTable::new(8, cells, String::new());
+    assert!(matches!(e, Err(TableError::NotFinite { cell: 9, channel: 5 })), "NaN fresnel in cell 9: {e:?}");
+    let e = LtcTable::new(8, vec![cell; 64], String::new());
+    assert!(e.is_ok(), "valid table: {e:?}");
 }
 
 // ------------------------------------------------------------------------------------------
@@ -263,10 +296,12 @@ fn channels(e: TableEntry) -> [f32; 6] {
     [e.m_inv[0], e.m_inv[1], e.m_inv[2], e.m_inv[3], e.norm, e.fresnel]
 }
 
-/// The four corners are hit exactly (every step of the texel arithmetic is exact there);
-/// other texel centres to within the f32 rounding of the texel coordinate (measured: a
-/// weight error of at most 2^-19 of the difference to a neighbour; asserted 2^-18), because
-/// `a / (size - 1)` and `1 - (t / (size - 1))^2` are not exact in f32.
+/// The four corners are hit exactly (every step of the texel arithmetic is exact there).
+/// Other texel centres are hit to within the f32 rounding of the texel coordinate, because
+/// `a / (size - 1)` and `cos = 1 - (t / (size - 1))^2` are not exact in f32: the rounding of
+/// `cos` (up to 2^-25 near 1) becomes `(size - 1) 2^-25 / (2 v)` texels through the square
+/// root (6e-5 texels at t = 1 in a 64 table), plus a few 2^-24 (size) from the other steps.
+/// The weight error times the largest difference to a neighbour bounds the lookup's error.
 #[test]
 fn lookup_at_texel_centres_returns_the_cell() {
     for size in [8usize, 64] {
@@ -293,15 +328,22 @@ fn lookup_at_texel_centres_returns_the_cell() {
                         }
                     }
                 }
+                let texels = if t == 0 { 0.0 } else { last as f64 * 2f64.powi(-25) / (2.0 * f64::from(v)) }
+                    + 4.0 * size as f64 * 2f64.powi(-24);
                 for k in 0..6 {
                     let err = f64::from((got[k] - want[k]).abs());
-                    let allowed = f64::from(spread[k]) * 2f64.powi(-18) + f64::from(want[k].abs()) * 2f64.powi(-23);
-                    worst = worst.max(err / f64::from(spread[k]).max(1e-30));
-                    assert!(err <= allowed, "size {size}, cell ({a}, {t}) channel {k}: lookup {} vs cell {}", got[k], want[k]);
+                    let allowed = f64::from(spread[k]) * texels + f64::from(want[k].abs()) * 2f64.powi(-23);
+                    worst = worst.max(err / f64::from(spread[k]).max(1e-30) / texels);
+                    assert!(
+                        err <= allowed,
+                        "size {size}, cell ({a}, {t}) channel {k}: lookup {} vs cell {}",
+                        got[k],
+                        want[k]
+                    );
                 }
             }
         }
-        println!("size {size}: texel-centre lookups off by at most {worst:.1e} of a neighbour difference");
+        println!("size {size}: texel-centre lookup errors reach {worst:.2} of the f32 coordinate bound");
     }
 }
 
@@ -333,7 +375,9 @@ fn lookup_between_centres_is_bilinear() {
             let want = (1.0 - fy) * ((1.0 - fx) * v(c00) + fx * v(c10)) + fy * ((1.0 - fx) * v(c01) + fx * v(c11));
             // f32 texel coordinates (about 1e-6 of a texel here) times the local slope, plus
             // the f32 rounding of the mix.
-            let slope = [v(c10) - v(c00), v(c11) - v(c01), v(c01) - v(c00), v(c11) - v(c10)].iter().fold(0.0f64, |m, d| m.max(d.abs()));
+            let slope = [v(c10) - v(c00), v(c11) - v(c01), v(c01) - v(c00), v(c11) - v(c10)]
+                .iter()
+                .fold(0.0f64, |m, d| m.max(d.abs()));
             let allowed = slope * 4e-6 + 4e-7 * want.abs().max(1.0);
             assert!(
                 (f64::from(got[k]) - want).abs() <= allowed,
@@ -418,38 +462,71 @@ fn shipped_table_is_sane() {
 /// the difference to a coarser rule (the quadrature's own error estimate).
 fn albedo_by_quadrature(g: Ggx, v: DVec3) -> ([f64; 2], f64) {
     let (theta_v, alpha) = (v.z.acos(), g.alpha());
-    let thetas = common::graded_breaks(0.0, FRAC_PI_2, 8, &[(theta_v, alpha / 4.0)], &[]);
+    // Graded at the specular peak and at the horizon, where grazing lobes are squeezed and G2
+    // rises steeply from 0.
+    let thetas =
+        common::graded_breaks(0.0, FRAC_PI_2, 8, &[(theta_v, alpha / 4.0), (FRAC_PI_2, (alpha / 4.0).min(1e-4))], &[]);
     let phis = common::graded_breaks(0.0, TAU, 16, &[(PI, (alpha * v.z.max(0.01) / 4.0).min(1e-3))], &[]);
     let integrate = |order: usize| {
-        [
-            common::integrate_sphere(&DMat3::IDENTITY, &thetas, &phis, order, |l| g.eval_cos(v, l)),
-            common::integrate_sphere(&DMat3::IDENTITY, &thetas, &phis, order, |l| {
-                g.eval_cos(v, l) * schlick_weight(v.dot((v + l).normalize()))
-            }),
-        ]
+        let rule = common::gauss_legendre(order);
+        let (ts, ps) = (common::composite(&thetas, &rule), common::composite(&phis, &rule));
+        let mut sum = [0.0; 2];
+        for &(t, wt) in &ts {
+            let w = wt * t.sin();
+            for &(p, wp) in &ps {
+                let l = common::direction(&DMat3::IDENTITY, t, p);
+                let f = g.eval_cos(v, l) * w * wp;
+                sum[0] += f;
+                sum[1] += f * schlick_weight(v.dot((v + l).normalize()));
+            }
+        }
+        sum
     };
-    let (fine, coarse) = (integrate(10), integrate(7));
+    let (fine, coarse) = (integrate(9), integrate(6));
     (fine, (fine[0] - coarse[0]).abs().max((fine[1] - coarse[1]).abs()))
 }
 
-/// Cells of the 64x64 grid checked below: every third row and column, and the last row.
-fn sampled_cells() -> Vec<(usize, usize)> {
-    let idx: Vec<usize> = (0..64).step_by(3).chain([63]).collect();
-    idx.iter().flat_map(|&t| idx.iter().map(move |&a| (a, t))).collect()
+/// Cells of the 64x64 grid checked below: every third row and column, and the last row,
+/// with their GGX lobe, view and reference `(norm, fresnel)` (computed once for both tests).
+struct Reference {
+    a: usize,
+    t: usize,
+    ggx: Ggx,
+    view: DVec3,
+    albedo: [f64; 2],
+}
+
+fn references() -> &'static [Reference] {
+    static CELLS: std::sync::OnceLock<Vec<Reference>> = std::sync::OnceLock::new();
+    CELLS.get_or_init(|| {
+        let idx: Vec<usize> = (0..64).step_by(3).chain([63]).collect();
+        let mut out = Vec::new();
+        for &t in &idx {
+            for &a in &idx {
+                let c = cell_coords(64, a, t);
+                let ggx = Ggx::from_roughness(c.roughness);
+                let view = DVec3::new((1.0 - c.cos_theta * c.cos_theta).sqrt(), 0.0, c.cos_theta);
+                let (albedo, quadrature_error) = albedo_by_quadrature(ggx, view);
+                assert!(
+                    quadrature_error < 1e-6,
+                    "cell ({a}, {t}): reference quadrature not converged ({quadrature_error:e})"
+                );
+                out.push(Reference { a, t, ggx, view, albedo });
+            }
+        }
+        out
+    })
 }
 
 /// The fitter's albedo integrator (`fit::lobe_albedo` at the default 128 per axis) against an
 /// independent quadrature, at the table's own cell coordinates. Its documentation claims
-/// 128 per axis is within 3e-4 of convergence everywhere; that is the bound asserted.
+/// 128 per axis is within 5e-5 of the converged value everywhere; that is the bound asserted.
+/// (The reference was checked against unbiased importance sampling with `sample_l`, 2e7
+/// samples, at the worst cell: 0.885499 +- 4.9e-5 against the quadrature's 0.8856075.)
 #[test]
-fn lobe_albedo_at_128_is_within_its_documented_3e4() {
+fn lobe_albedo_at_128_is_within_its_documented_5e5() {
     let (mut worst, mut detail) = ((0.0f64, 0, 0), String::new());
-    for (a, t) in sampled_cells() {
-        let c = cell_coords(64, a, t);
-        let g = Ggx::from_roughness(c.roughness);
-        let v = DVec3::new((1.0 - c.cos_theta * c.cos_theta).sqrt(), 0.0, c.cos_theta);
-        let ([norm, fresnel], quadrature_error) = albedo_by_quadrature(g, v);
-        assert!(quadrature_error < 1e-6, "cell ({a}, {t}): reference quadrature not converged ({quadrature_error:e})");
+    for &Reference { a, t, ggx: g, view: v, albedo: [norm, fresnel] } in references() {
         let fit = lobe_albedo(g, v, 128);
         let err = (fit.norm - norm).abs().max((fit.fresnel - fresnel).abs());
         if err > worst.0 {
@@ -457,27 +534,37 @@ fn lobe_albedo_at_128_is_within_its_documented_3e4() {
             detail = format!(
                 "alpha {:.3e}, cos {:.4}: lobe_albedo norm {:.7} fresnel {:.7}, quadrature {norm:.7} {fresnel:.7}",
                 g.alpha(),
-                c.cos_theta,
+                v.z,
                 fit.norm,
                 fit.fresnel
             );
         }
     }
     println!("lobe_albedo(128): worst error {:.2e} at cell ({}, {}): {detail}", worst.0, worst.1, worst.2);
-    assert!(worst.0 <= 3e-4, "cell ({}, {}), {detail}: error {:.2e} > 3e-4", worst.1, worst.2, worst.0);
+    let over = references()
+        .iter()
+        .filter(|r| {
+            let fit = lobe_albedo(r.ggx, r.view, 128);
+            (fit.norm - r.albedo[0]).abs().max((fit.fresnel - r.albedo[1]).abs()) > 5e-5
+        })
+        .count();
+    assert!(
+        worst.0 <= 5e-5,
+        "cell ({}, {}), {detail}: error {:.2e} > 5e-5 ({over} of {} cells over)",
+        worst.1,
+        worst.2,
+        worst.0,
+        references().len()
+    );
 }
 
 /// The shipped table's `norm` and `fresnel` against the same independent quadrature: within
-/// the integrator's documented 3e-4 plus f32 rounding.
+/// the integrator's documented 5e-5 plus f32 rounding.
 #[test]
 fn shipped_table_albedo_matches_independent_quadrature() {
     let table = LtcTable::ggx();
     let (mut worst, mut detail) = ((0.0f64, 0, 0), String::new());
-    for (a, t) in sampled_cells() {
-        let c = cell_coords(64, a, t);
-        let g = Ggx::from_roughness(c.roughness);
-        let v = DVec3::new((1.0 - c.cos_theta * c.cos_theta).sqrt(), 0.0, c.cos_theta);
-        let ([norm, fresnel], _) = albedo_by_quadrature(g, v);
+    for &Reference { a, t, ggx: g, view: v, albedo: [norm, fresnel] } in references() {
         let e = table.cell(a, t);
         let err = (f64::from(e.norm) - norm).abs().max((f64::from(e.fresnel) - fresnel).abs());
         if err > worst.0 {
@@ -485,12 +572,12 @@ fn shipped_table_albedo_matches_independent_quadrature() {
             detail = format!(
                 "alpha {:.3e}, cos {:.4}: table norm {} fresnel {}, quadrature {norm:.7} {fresnel:.7}",
                 g.alpha(),
-                c.cos_theta,
+                v.z,
                 e.norm,
                 e.fresnel
             );
         }
     }
     println!("shipped table albedo: worst error {:.2e} at cell ({}, {}): {detail}", worst.0, worst.1, worst.2);
-    assert!(worst.0 <= 3e-4 + 1e-7, "cell ({}, {}), {detail}: error {:.2e} > 3e-4", worst.1, worst.2, worst.0);
+    assert!(worst.0 <= 5e-5 + 1e-7, "cell ({}, {}), {detail}: error {:.2e} > 5e-5", worst.1, worst.2, worst.0);
 }

@@ -47,7 +47,8 @@ impl Ggx {
         self.alpha
     }
 
-    /// Normal distribution `D(m) = alpha^2 / (pi (m.z^2 (alpha^2 - 1) + 1)^2)`, zero for m.z <= 0.
+    /// Normal distribution `D(m) = alpha^2 / (pi (m.z^2 (alpha^2 - 1) + 1)^2)` for unit `m`, zero
+    /// for m.z <= 0.
     ///
     /// Walter et al., "Microfacet Models for Refraction through Rough Surfaces", EGSR 2007, eq. 33.
     #[must_use]
@@ -56,7 +57,9 @@ impl Ggx {
             return 0.0;
         }
         let a2 = self.alpha * self.alpha;
-        let t = m.z * m.z * (a2 - 1.0) + 1.0;
+        // Equal to m.z^2 (a2 - 1) + 1 for unit m, without its cancellation near the peak
+        // (relative error eps / alpha^2 there).
+        let t = (m.x * m.x + m.y * m.y) + m.z * m.z * a2;
         a2 / (PI * t * t)
     }
 

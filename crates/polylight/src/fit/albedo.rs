@@ -45,7 +45,7 @@ pub fn lobe_albedo_grid(ggx: Ggx, view: DVec3, azimuths: usize, n: usize) -> Lob
         (2.0 * v_dot_m * m - view, v_dot_m)
     };
     // n / 2 cells of two nodes each along eps, half of them on the tail.
-    let tail_rows = (n / 4).max(1);
+    let tail_rows = (n / 8).max(1);
     let body_rows = (n / 2).saturating_sub(tail_rows).max(1);
     let log_span = 1e-8f64.ln();
     // The lobe is mirror-symmetric about the plane of incidence (u1 -> 1 - u1): integrate
@@ -55,41 +55,42 @@ pub fn lobe_albedo_grid(ggx: Ggx, view: DVec3, azimuths: usize, n: usize) -> Lob
     for i in 0..azimuths {
         let u1 = (i as f64 + 0.5) * azimuth_step;
         let lz = |eps: f64| reflect_at(DVec2::new(u1, 1.0 - eps)).0.z;
-        if lz(1.0) <= 0.0 {
-            continue;
-        }
-        let horizon = horizon_crossing(lz);
-        let span = 1.0 - horizon;
-        let d = (4.0 * ggx.alpha() * ggx.alpha()).clamp(1e-6, 0.25) * span;
-        // Cell edges in eps: geometric above the crossing, then uniform in the polar angle of
-        // the sampled spherical-cap point (uniform in eps would meet its sqrt singularity at
-        // the pole, eps = 1).
-        let eps_of_cap_angle = |theta: f64| (theta.cos() + vh_z) / (1.0 + vh_z);
-        let cap_angle_b = ((horizon + d) * (1.0 + vh_z) - vh_z).clamp(-1.0, 1.0).acos();
-        let edge = |j: usize| -> f64 {
-            if j <= tail_rows {
-                horizon + d * ((1.0 - j as f64 / tail_rows as f64) * log_span).exp()
-            } else {
-                eps_of_cap_angle(cap_angle_b * (1.0 - (j - tail_rows) as f64 / body_rows as f64))
-            }
-        };
-        let (mut line_norm, mut line_fresnel) = (0.0, 0.0);
-        for j in 0..tail_rows + body_rows {
-            let (lo, hi) = (edge(j), edge(j + 1));
-            let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
-            // Two-point Gauss-Legendre per cell: fourth order where the weight is smooth.
-            for node in [-GAUSS_NODE, GAUSS_NODE] {
-                let (l, v_dot_m) = reflect_at(DVec2::new(u1, 1.0 - (mid + node * half)));
-                if l.z <= 0.0 {
-                    continue;
+        for (bottom, top) in lit_intervals(&lz) {
+            let span = top - bottom;
+            let d = (32.0 * ggx.alpha() * ggx.alpha()).clamp(1e-6, 0.02) * span;
+            // Cell edges in eps: geometric above the crossing, then uniform up to `top`; on
+            // the interval that reaches the pole (eps = 1) uniform in the polar angle of the
+            // spherical-cap point instead, as uniform in eps would meet its sqrt singularity.
+            let eps_of_cap_angle = |theta: f64| (theta.cos() + vh_z) / (1.0 + vh_z);
+            let cap_angle_b = ((bottom + d) * (1.0 + vh_z) - vh_z).clamp(-1.0, 1.0).acos();
+            let edge = |j: usize| -> f64 {
+                let body = (j.max(tail_rows) - tail_rows) as f64 / body_rows as f64;
+                if j <= tail_rows {
+                    bottom + d * ((1.0 - j as f64 / tail_rows as f64) * log_span).exp()
+                } else if top == 1.0 {
+                    eps_of_cap_angle(cap_angle_b * (1.0 - body))
+                } else {
+                    bottom + d + (span - d) * body
                 }
-                let weight = ggx.g2(view, l) / g1_v * half;
-                line_norm += weight;
-                line_fresnel += weight * schlick_weight(v_dot_m);
+            };
+            let (mut line_norm, mut line_fresnel) = (0.0, 0.0);
+            for j in 0..tail_rows + body_rows {
+                let (lo, hi) = (edge(j), edge(j + 1));
+                let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+                // Two-point Gauss-Legendre per cell: fourth order where the weight is smooth.
+                for node in [-GAUSS_NODE, GAUSS_NODE] {
+                    let (l, v_dot_m) = reflect_at(DVec2::new(u1, 1.0 - (mid + node * half)));
+                    if l.z <= 0.0 {
+                        continue;
+                    }
+                    let weight = ggx.g2(view, l) / g1_v * half;
+                    line_norm += weight;
+                    line_fresnel += weight * schlick_weight(v_dot_m);
+                }
             }
+            norm += 2.0 * line_norm * azimuth_step;
+            fresnel += 2.0 * line_fresnel * azimuth_step;
         }
-        norm += 2.0 * line_norm * azimuth_step;
-        fresnel += 2.0 * line_fresnel * azimuth_step;
     }
     LobeAlbedo { norm, fresnel }
 }
@@ -97,17 +98,50 @@ pub fn lobe_albedo_grid(ggx: Ggx, view: DVec3, azimuths: usize, n: usize) -> Lob
 /// Node of two-point Gauss-Legendre on [-1, 1]: 1/sqrt(3).
 const GAUSS_NODE: f64 = 0.577_350_269_189_625_8;
 
-/// The largest `eps` in `[0, 1]` with `lz(eps) <= 0`, by bisection, given `lz(1) > 0` (at
-/// `eps = 0` the microfacet normal is horizontal and the reflection is below the horizon).
-fn horizon_crossing(lz: impl Fn(f64) -> f64) -> f64 {
-    let (mut below, mut above) = (0.0, 1.0);
-    for _ in 0..36 {
-        let mid = 0.5 * (below + above);
-        if lz(mid) > 0.0 {
-            above = mid;
+/// The sub-intervals of `(0, 1]` where the reflection is above the horizon (`lz > 0`).
+///
+/// At `eps = 0` the microfacet normal is horizontal and the reflection is below the horizon;
+/// at grazing views and low roughness `lz` can change sign three times along a line. Sign
+/// changes are found on a scan (geometric toward 0, where the tails are, then uniform) and
+/// each is refined by bisection.
+fn lit_intervals(lz: impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
+    const GEOMETRIC: usize = 16;
+    const UNIFORM: usize = 32;
+    let scan = (0..GEOMETRIC)
+        .map(|k| 1e-2 * (k as f64 / GEOMETRIC as f64 * 1e-6f64.ln()).exp())
+        .rev()
+        .chain((1..=UNIFORM).map(|k| 1e-2 + (1.0 - 1e-2) * k as f64 / UNIFORM as f64));
+    let mut intervals = Vec::new();
+    let (mut previous, mut previous_lit) = (0.0, false);
+    let mut bottom = 0.0;
+    for eps in scan {
+        let lit = lz(eps) > 0.0;
+        if lit != previous_lit {
+            let crossing = bisect(&lz, previous, eps);
+            if lit {
+                bottom = crossing;
+            } else {
+                intervals.push((bottom, crossing));
+            }
+        }
+        (previous, previous_lit) = (eps, lit);
+    }
+    if previous_lit {
+        intervals.push((bottom, 1.0));
+    }
+    intervals
+}
+
+/// The crossing of `lz` between `lo` and `hi` (where its sign differs), by bisection.
+fn bisect(lz: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    let lo_lit = lz(lo) > 0.0;
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if (lz(mid) > 0.0) == lo_lit {
+            lo = mid;
         } else {
-            below = mid;
+            hi = mid;
         }
     }
-    below
+    if lo_lit { hi } else { lo }
 }

@@ -7,7 +7,14 @@ use crate::brdf::Ggx;
 use crate::table::TableEntry;
 use glam::{DMat3, DVec3};
 
-/// The free parameters of `M = R [[m11, 0, m13], [0, m22, 0], [0, 0, 1]]`.
+/// The free parameters of `M = R(tilt) [[m11, 0, m13], [0, m22, 0], [0, 0, 1]]`, where
+/// `R(tilt)` turns +z to the lobe's average direction tilted by `tilt` radians in the plane of
+/// incidence.
+///
+/// With the tilt free, this covers every `M` of the table's form (`[[a, 0, b], [0, c, 0],
+/// [d, 0, e]]` up to scale: a rotation times an upper-triangular block is the QR form of any
+/// 2x2 block), all four degrees of freedom the table stores. The 2016 fitter fixes the frame
+/// to the average direction and fits three.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LobeParams {
     /// Scale along the lobe frame's X (in the plane of incidence).
@@ -16,16 +23,18 @@ pub struct LobeParams {
     pub m22: f64,
     /// Shear of Z into X.
     pub m13: f64,
+    /// Rotation of the frame away from the average direction, radians, about +y.
+    pub tilt: f64,
 }
 
 impl LobeParams {
-    /// The clamped cosine (`M = R`).
-    pub const COSINE: Self = Self { m11: 1.0, m22: 1.0, m13: 0.0 };
+    /// The clamped cosine around the average direction (`M = R`).
+    pub const COSINE: Self = Self { m11: 1.0, m22: 1.0, m13: 0.0, tilt: 0.0 };
 
-    /// `M` for the lobe frame whose Z axis is `average_direction` (unit, in the xz-plane).
+    /// `M` for the lobe whose average direction is `average_direction` (unit, xz-plane).
     #[must_use]
     pub fn m(&self, average_direction: DVec3) -> DMat3 {
-        let z = average_direction;
+        let z = DMat3::from_rotation_y(self.tilt) * average_direction;
         let x = DVec3::new(z.z, 0.0, -z.x);
         let rotation = DMat3::from_cols(x, DVec3::Y, z);
         let shape = DMat3::from_cols(
@@ -90,15 +99,21 @@ impl Default for CellFitSettings {
             uniform_samples_per_axis: 16,
             albedo_samples_per_axis: 128,
             tolerance: 1e-7,
-            max_evaluations: 600,
+            max_evaluations: 800,
         }
     }
 }
 
+/// Views more grazing than this (60 degrees) keep the frame on the lobe's average direction
+/// (tilt 0, as the 2016 fitter does). Freeing the tilt there lowers the L3 distance but moves
+/// the LTC toward the peak near the horizon and made polygon integrals worse against the
+/// ground truth (measured with the validation crate's accuracy report: medians 1.3-1.4x
+/// worse for alpha < 0.4 at 60-90 degrees), while below 60 degrees it cut them by 0.5-0.8x.
+
 /// Fits the LTC of the GGX lobe `alpha` at `cos_theta` (view `(sin, 0, cos)`), starting from
-/// `start`. Nelder-Mead runs on `(ln m11, ln m22, m13)` (scales are positive and span four
-/// decades), then restarts once from its result with a smaller simplex, a standard guard
-/// against a collapsed simplex.
+/// `start`. Nelder-Mead runs on `(ln m11, ln m22, m13, tilt)` (scales are positive and span
+/// four decades; the tilt is held at 0 beyond [`TILT_COS_MIN`]), then restarts once from its
+/// result with a smaller simplex, a standard guard against a collapsed simplex.
 #[must_use]
 pub fn fit_cell(alpha: f64, cos_theta: f64, start: LobeParams, settings: &CellFitSettings) -> CellFit {
     let ggx = Ggx::new(alpha);
@@ -112,18 +127,32 @@ pub fn fit_cell(alpha: f64, cos_theta: f64, start: LobeParams, settings: &CellFi
         settings.brdf_samples_per_axis,
         settings.uniform_samples_per_axis,
     );
-    let direction = samples.average_direction();
-    let params_of = |x: &[f64; 3]| LobeParams { m11: x[0].exp(), m22: x[1].exp(), m13: x[2] };
-    let objective = |x: &[f64; 3]| samples.distance(params_of(x).m(direction).inverse(), Power::Three);
-    let mut x = [start.m11.ln(), start.m22.ln(), start.m13];
-    let mut evaluations = 0;
-    let mut value = f64::INFINITY;
+    // At normal incidence the lobe is rotationally symmetric: fit one scale (m22 = m11, no
+    // shear, no tilt, frame = identity) so the table's first row is exactly isotropic.
+    let isotropic = cos_theta == 1.0;
+    let direction = if isotropic { DVec3::Z } else { samples.average_direction() };
+    let params_of = |x: &[f64; 4]| {
+        if isotropic {
+            LobeParams { m11: x[0].exp(), m22: x[0].exp(), m13: 0.0, tilt: 0.0 }
+        } else {
+            LobeParams {
+                m11: x[0].exp(),
+                m22: x[1].exp(),
+                m13: x[2],
+                tilt: if cos_theta >= TILT_COS_MIN { x[3] } else { 0.0 },
+            }
+        }
+    };
+    let objective = |x: &[f64; 4]| samples.distance(params_of(x).m(direction).inverse(), Power::Three);
+    let free = if isotropic { 0.0 } else { 1.0 };
+    let tilt_free = if cos_theta >= TILT_COS_MIN { free } else { 0.0 };
+    let mut x = [start.m11.ln(), start.m22.ln(), start.m13, start.tilt];
+    let (mut value, mut evaluations) = (f64::INFINITY, 0);
     // The restart uses a simplex a fifth the size: it only has to confirm the minimum.
     for scale in [1.0, 0.2] {
-        let step = [0.1 * scale, 0.1 * scale, 0.05 * scale * x[0].exp().max(0.01)];
+        let step = [0.1, 0.1 * free, 0.05 * free * x[0].exp().max(0.01), 0.05 * tilt_free].map(|s| s * scale);
         let found = minimize(objective, x, step, settings.tolerance, settings.max_evaluations);
-        x = found.x;
-        value = found.value;
+        (x, value) = (found.x, found.value);
         evaluations += found.evaluations;
     }
     let params = params_of(&x);

@@ -1,9 +1,10 @@
 //! A fixed, deterministic quadrature of the sphere for one BRDF lobe: the fitter's error metric.
 //!
 //! The metric is the L3 distance `∫ |g(L) - D(L)|^3 dL` between the normalised lobe
-//! `g = f cos / norm` and the LTC `D`, as in Heitz et al. 2016 (section 4, "we minimise the L3
-//! error"): the cube weighs the peak, where both the lobe's energy and the visible highlights
-//! are, more than the tails; L2 or L1 fits were found to blur highlights.
+//! `g = f cos / norm` (zero below the horizon) and the LTC `D`, as in Heitz et al. 2016
+//! (section 4): the cube weighs the peak, where the lobe's energy and the visible highlights
+//! are, more than the tails. (Fitting only the upper hemisphere with the LTC renormalised
+//! there was tried: it over-lights every light that crosses the horizon, and lost overall.)
 //!
 //! The integral is estimated with a fixed set of directions drawn once per cell: a stratified
 //! VNDF grid (the lobe's own importance sampling) and a stratified uniform-sphere grid (which
@@ -32,8 +33,8 @@ pub struct LobeSamples {
 }
 
 impl LobeSamples {
-    /// Draws `brdf_n^2` VNDF and `uniform_n^2` uniform directions for the GGX lobe at `view`,
-    /// normalising the lobe by `norm` (its albedo).
+    /// Draws `brdf_n^2` VNDF and `uniform_n^2` uniform-sphere directions for the GGX lobe at
+    /// `view`, normalising the lobe by `norm` (its albedo).
     #[must_use]
     pub fn new(ggx: Ggx, view: DVec3, norm: f64, brdf_n: usize, uniform_n: usize) -> Self {
         let n_brdf = (brdf_n * brdf_n) as f64;
@@ -100,7 +101,7 @@ impl LobeSamples {
     }
 
     /// `∫ |g - D|^p dL` for the LTC with inverse matrix `m_inv` (`p` = 3 is the fit metric,
-    /// `p` = 1 the total-variation distance reported by the fit).
+    /// `p` = 1 the total-variation distance reported by the fit, in [0, 2]).
     #[must_use]
     pub fn distance(&self, m_inv: DMat3, power: Power) -> f64 {
         match power {

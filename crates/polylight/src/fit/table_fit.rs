@@ -1,6 +1,6 @@
 //! Fitting a whole table on all cores.
 
-use super::cell::{fit_cell, CellFit, CellFitSettings, LobeParams};
+use super::cell::{CellFit, CellFitSettings, LobeParams, fit_cell};
 use super::report::{CellReport, FitReport};
 use crate::brdf::Ggx;
 use crate::table::{LtcTable, SIZE_RANGE, TableError, cell_coords};

@@ -149,6 +149,14 @@ impl LtcTable {
         if parametrisation != PARAMETRISATION {
             return Err(TableError::Layout(format!("parametrisation {parametrisation}, expected {PARAMETRISATION}")));
         }
+        for (offset, expected, name) in
+            [(24, Ggx::ALPHA_MIN as f32, "alpha clamp"), (28, COS_THETA_MIN as f32, "last-row cos theta")]
+        {
+            let found = f32::from_le_bytes(bytes[offset..offset + 4].try_into().expect("4 bytes"));
+            if found != expected {
+                return Err(TableError::Layout(format!("{name} {found}, expected {expected}")));
+            }
+        }
         let provenance_len = read_u32(bytes, 32) as usize;
         let expected = HEADER_LEN + provenance_len + size * size * CHANNELS * 4;
         if bytes.len() < expected {

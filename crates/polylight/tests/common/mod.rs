@@ -307,7 +307,10 @@ pub fn integrate_polygon_area(
     for i in 0..n {
         let (a, b) = (vertices[i], vertices[(i + 1) % n]);
         let orient = (a - kernel).cross(b - kernel).dot(normal);
-        assert!(orient > 0.0, "fan triangle {i} is not positively oriented: kernel {kernel:?} does not see edge {a:?} -> {b:?}");
+        assert!(
+            orient > 0.0,
+            "fan triangle {i} is not positively oriented: kernel {kernel:?} does not see edge {a:?} -> {b:?}"
+        );
         let mut piece = vec![kernel, a, b];
         for &c in clips {
             piece = clip_convex(&piece, c);
@@ -434,7 +437,7 @@ pub const MIN_EXPECTED: f64 = 5.0;
 fn quantile_edges(breaks: &[f64], masses: &[f64], bins: usize) -> Vec<f64> {
     let total: f64 = masses.iter().sum();
     let (a, b) = (breaks[0], breaks[breaks.len() - 1]);
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return (0..=bins).map(|k| a + (b - a) * k as f64 / bins as f64).collect();
     }
     let mut edges = vec![a];
@@ -578,11 +581,7 @@ pub fn chi2_test(cfg: &Chi2Config, sample: impl Fn(DVec2) -> DVec3, pdf: impl Fn
 /// Asserts that a chi-square test of a correct sampler passed, after checking the harness's
 /// own preconditions (normalised pdf, converged expected counts).
 pub fn assert_chi2_accepts(name: &str, out: &Chi2Outcome) {
-    assert!(
-        (out.pdf_mass - 1.0).abs() < 1e-6,
-        "{name}: the pdf integrates to {} over the cells, not 1",
-        out.pdf_mass
-    );
+    assert!((out.pdf_mass - 1.0).abs() < 1e-6, "{name}: the pdf integrates to {} over the cells, not 1", out.pdf_mass);
     assert!(
         out.quadrature_discrepancy < 0.5,
         "{name}: expected counts are not converged: orders 8 and 12 differ by {} samples in all",
