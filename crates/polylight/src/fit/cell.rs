@@ -109,6 +109,7 @@ impl Default for CellFitSettings {
 /// the LTC toward the peak near the horizon and made polygon integrals worse against the
 /// ground truth (measured with the validation crate's accuracy report: medians 1.3-1.4x
 /// worse for alpha < 0.4 at 60-90 degrees), while below 60 degrees it cut them by 0.5-0.8x.
+pub const TILT_COS_MIN: f64 = 0.5;
 
 /// Fits the LTC of the GGX lobe `alpha` at `cos_theta` (view `(sin, 0, cos)`), starting from
 /// `start`. Nelder-Mead runs on `(ln m11, ln m22, m13, tilt)` (scales are positive and span
