@@ -78,7 +78,8 @@ fn fit_rejects_sizes_outside_the_range() {
 /// The albedo terms at the table's resolution agree with a 32x finer azimuth and 2x finer polar
 /// rule (converged to 1e-6: the polar direction converges fastest): they are converged,
 /// unlike the published 32x32 random estimate (up to 0.066 low at grazing views). Measured
-/// worst difference 1.9e-4 (alpha 0.05, cos 0.03), below the half-float step (4.9e-4 near 1).
+/// worst difference 3e-5 over this grid; 6.7e-5 (alpha 1e-4, cos 1e-3) against the independent
+/// quadrature of tests/table.rs; below the half-float step (4.9e-4 near 1).
 #[test]
 fn albedo_terms_are_converged() {
     for alpha in [1e-4, 0.01, 0.05, 0.2, 0.5, 1.0] {

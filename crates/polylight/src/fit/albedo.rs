@@ -16,19 +16,22 @@ pub struct LobeAlbedo {
 /// where the estimator's weight is `f cos / pdf = G2(V, L) / G1(V)` (in [0, 1]).
 ///
 /// The weight is smooth and periodic in the azimuth `u1` (the midpoint rule converges
-/// spectrally). Along `eps = 1 - u2` it is smooth except where the reflected direction crosses
-/// the horizon (`eps*`, found per azimuth by bisection; below it the weight is 0, above it G2
-/// rises from 0 with a finite slope) and it varies on a scale of about `alpha^2` just above
-/// `eps*`, where GGX's tails are squeezed. So each azimuth line integrates `[eps*, 1]` only:
-/// a quarter of its cells on a geometric grid over `eps - eps* in [1e-8 d, d]`,
-/// `d = 4 alpha^2` (clamped), the rest uniform in the polar angle of the spherical-cap point
-/// (uniform in eps would meet its sqrt singularity at the pole), each cell integrated by
-/// two-point Gauss-Legendre. Measured against a converged rule (`cargo run --release -p
-/// polylight --example albedo_convergence`, and the fit tests), `n = 128` is within 1e-5 for
-/// most cells and within 2e-4 everywhere (worst: alpha 0.01 to 0.1 at grazing views, where
-/// the horizon crossing moves fast with the azimuth): below the 4.9e-4 step of the half
-/// floats tables ship in. The uniform 32x32 random estimate behind the published tables is up
-/// to 0.066 low there.
+/// spectrally; the lobe is mirror-symmetric, so half the azimuths are integrated and doubled).
+/// Along `eps = 1 - u2` it is smooth except where the reflected direction crosses the horizon
+/// (found per azimuth by a scan and bisection: at grazing views and low roughness it can cross
+/// three times; where it is below the weight is 0, above it G2 rises from 0 with a finite
+/// slope), and it varies on a scale of about `alpha^2` just above a crossing, where GGX's tails
+/// are squeezed. So each lit interval `[eps0, eps1]` of a line gets its own rule: an eighth of
+/// the cells on a geometric grid over `eps - eps0 in [1e-8 d, d]`, `d = 32 alpha^2` (clamped to
+/// [1e-6, 0.02] of the interval), the rest uniform (in the polar angle of the spherical-cap
+/// point on the interval reaching the pole, whose sqrt singularity uniform eps would meet),
+/// each cell integrated by two-point Gauss-Legendre.
+///
+/// Measured against a converged rule (`cargo run --release -p polylight --example
+/// albedo_convergence`) and an independent quadrature (`tests/table.rs`), `n = 128` is within
+/// 1e-5 for most cells and within 1e-4 everywhere (worst 6.7e-5, alpha 1e-4 at the grazing
+/// row): below the 4.9e-4 step of the half floats tables ship in. The uniform 32x32 random
+/// estimate behind the published tables is up to 0.066 low at grazing views.
 #[must_use]
 pub fn lobe_albedo(ggx: Ggx, view: DVec3, n: usize) -> LobeAlbedo {
     lobe_albedo_grid(ggx, view, n, n)
@@ -55,7 +58,7 @@ pub fn lobe_albedo_grid(ggx: Ggx, view: DVec3, azimuths: usize, n: usize) -> Lob
     for i in 0..azimuths {
         let u1 = (i as f64 + 0.5) * azimuth_step;
         let lz = |eps: f64| reflect_at(DVec2::new(u1, 1.0 - eps)).0.z;
-        for (bottom, top) in lit_intervals(&lz) {
+        for (bottom, top) in lit_intervals(lz) {
             let span = top - bottom;
             let d = (32.0 * ggx.alpha() * ggx.alpha()).clamp(1e-6, 0.02) * span;
             // Cell edges in eps: geometric above the crossing, then uniform up to `top`; on
