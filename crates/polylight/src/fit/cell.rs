@@ -104,29 +104,52 @@ impl Default for CellFitSettings {
     }
 }
 
-/// Views more grazing than this (60 degrees) keep the frame on the lobe's average direction
-/// (tilt 0, as the 2016 fitter does). Freeing the tilt there lowers the L3 distance but moves
-/// the LTC toward the peak near the horizon and made polygon integrals worse against the
-/// ground truth (measured with the validation crate's accuracy report: medians 1.3-1.4x
-/// worse for alpha < 0.4 at 60-90 degrees), while below 60 degrees it cut them by 0.5-0.8x.
-pub const TILT_COS_MIN: f64 = 0.5;
+/// The mass `∫_{z>0} D` of the LTC with inverse matrix `m_inv` above the horizon, in closed
+/// form: the horizon maps to the half-space `{w_o : n . w_o > 0}`, `n = M^T e_z`, of the
+/// clamped cosine, whose mass there is `(1 + n.z / |n|) / 2`.
+#[must_use]
+pub fn horizon_mass(m_inv: DMat3) -> f64 {
+    let n = m_inv.inverse().row(2);
+    0.5 * (1.0 + n.z / n.length())
+}
+
+/// Views more grazing than this (about 70 degrees) fit with twice the metric's directions per
+/// axis. Measured with the validation crate: at 32x32 + 16x16 directions the stage-2 tilt
+/// over-fitted quadrature error there (bucket median 1.15x the published table's at alpha
+/// 0.1-0.4 beyond 80 degrees, 0.97x with 64x64 + 32x32); elsewhere more directions changed
+/// nothing.
+pub const GRAZING_COS: f64 = 0.34;
+
+/// Below this alpha, and away from grazing, the tilt stays 0: such narrow lobes are nearly
+/// symmetric about their average direction and the tilt only fits quadrature error (measured:
+/// p90 relative error 1.27x the published table's for alpha < 0.1 below 60 degrees with the
+/// tilt, 0.93x without).
+pub const TILT_ALPHA_MIN: f64 = 0.1;
 
 /// Fits the LTC of the GGX lobe `alpha` at `cos_theta` (view `(sin, 0, cos)`), starting from
-/// `start`. Nelder-Mead runs on `(ln m11, ln m22, m13, tilt)` (scales are positive and span
-/// four decades; the tilt is held at 0 beyond [`TILT_COS_MIN`]), then restarts once from its
-/// result with a smaller simplex, a standard guard against a collapsed simplex.
+/// `start`, in two stages of Nelder-Mead on `(ln m11, ln m22, m13, tilt)` (scales are positive
+/// and span four decades), each restarted once from its result with a smaller simplex (a
+/// standard guard against a collapsed simplex):
+/// 1. the frame on the lobe's average direction (tilt 0), as in the 2016 fitter;
+/// 2. the tilt freed (the table's fourth degree of freedom; except for narrow lobes away from
+///    grazing, see [`TILT_ALPHA_MIN`]), under the constraint that the
+///    LTC leaks no more mass below the horizon than stage 1's. Shading clips lights to the
+///    horizon, so leaked mass is light lost; unconstrained, an L3 fit trades it for a sharper
+///    peak at grazing views, which made polygon integrals worse there.
 #[must_use]
 pub fn fit_cell(alpha: f64, cos_theta: f64, start: LobeParams, settings: &CellFitSettings) -> CellFit {
     let ggx = Ggx::new(alpha);
     let cos_theta = cos_theta.clamp(crate::table::COS_THETA_MIN, 1.0);
     let view = DVec3::new((1.0 - cos_theta * cos_theta).max(0.0).sqrt(), 0.0, cos_theta);
     let albedo = lobe_albedo(ggx, view, settings.albedo_samples_per_axis);
+    // Grazing lobes are thin and hug the horizon: twice the directions per axis resolve them.
+    let grazing_scale = if cos_theta < GRAZING_COS { 2 } else { 1 };
     let samples = LobeSamples::new(
         ggx,
         view,
         albedo.norm.max(f64::MIN_POSITIVE),
-        settings.brdf_samples_per_axis,
-        settings.uniform_samples_per_axis,
+        grazing_scale * settings.brdf_samples_per_axis,
+        grazing_scale * settings.uniform_samples_per_axis,
     );
     // At normal incidence the lobe is rotationally symmetric: fit one scale (m22 = m11, no
     // shear, no tilt, frame = identity) so the table's first row is exactly isotropic.
@@ -136,26 +159,28 @@ pub fn fit_cell(alpha: f64, cos_theta: f64, start: LobeParams, settings: &CellFi
         if isotropic {
             LobeParams { m11: x[0].exp(), m22: x[0].exp(), m13: 0.0, tilt: 0.0 }
         } else {
-            LobeParams {
-                m11: x[0].exp(),
-                m22: x[1].exp(),
-                m13: x[2],
-                tilt: if cos_theta >= TILT_COS_MIN { x[3] } else { 0.0 },
-            }
+            LobeParams { m11: x[0].exp(), m22: x[1].exp(), m13: x[2], tilt: x[3] }
         }
     };
     let objective = |x: &[f64; 4]| samples.distance(params_of(x).m(direction).inverse(), Power::Three);
     let free = if isotropic { 0.0 } else { 1.0 };
-    let tilt_free = if cos_theta >= TILT_COS_MIN { free } else { 0.0 };
-    let mut x = [start.m11.ln(), start.m22.ln(), start.m13, start.tilt];
-    let (mut value, mut evaluations) = (f64::INFINITY, 0);
-    // The restart uses a simplex a fifth the size: it only has to confirm the minimum.
-    for scale in [1.0, 0.2] {
-        let step = [0.1, 0.1 * free, 0.05 * free * x[0].exp().max(0.01), 0.05 * tilt_free].map(|s| s * scale);
-        let found = minimize(objective, x, step, settings.tolerance, settings.max_evaluations);
-        (x, value) = (found.x, found.value);
-        evaluations += found.evaluations;
-    }
+    let mut evaluations = 0;
+    let mut run = |objective: &dyn Fn(&[f64; 4]) -> f64, mut x: [f64; 4], tilt_step: f64| {
+        let mut value = f64::INFINITY;
+        for scale in [1.0, 0.2] {
+            let step = [0.1, 0.1 * free, 0.05 * free * x[0].exp().max(0.01), tilt_step].map(|s| s * scale);
+            let found = minimize(objective, x, step, settings.tolerance, settings.max_evaluations);
+            (x, value) = (found.x, found.value);
+            evaluations += found.evaluations;
+        }
+        (x, value)
+    };
+    let (untilted, untilted_value) = run(&objective, [start.m11.ln(), start.m22.ln(), start.m13, 0.0], 0.0);
+    let leak = |x: &[f64; 4]| 1.0 - horizon_mass(params_of(x).m(direction).inverse());
+    let leak_bound = leak(&untilted);
+    let constrained = |x: &[f64; 4]| if leak(x) <= leak_bound { objective(x) } else { f64::INFINITY };
+    let tilt_allowed = !isotropic && (alpha >= TILT_ALPHA_MIN || cos_theta < GRAZING_COS);
+    let (x, value) = if tilt_allowed { run(&constrained, untilted, 0.05 * free) } else { (untilted, untilted_value) };
     let params = params_of(&x);
     let m_inv = params.m(direction).inverse();
     let m_inv = m_inv * (1.0 / m_inv.y_axis.y);
