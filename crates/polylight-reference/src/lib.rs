@@ -34,6 +34,7 @@
 mod diffuse;
 mod error;
 mod estimate;
+mod estimator;
 pub mod ggx;
 mod light;
 mod polygon;

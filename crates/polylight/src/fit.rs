@@ -1,10 +1,11 @@
 //! Fitting LTC tables to a BRDF (Heitz et al. 2016, section 4).
 //!
-//! For each cell `(roughness, view)`, [`fit_cell`] finds `M = R [[m11, 0, m13], [0, m22, 0],
-//! [0, 0, 1]]`, where `R` turns +z to the lobe's average direction, minimising the L3 distance
-//! between the normalised lobe `f cos / norm` and the LTC (see [`lobe_samples`] for the metric
-//! and why). [`fit_table`] fits every cell on all cores and returns a [`FitReport`]; it prints
-//! nothing and reports progress through a callback.
+//! For each cell `(roughness, view)`, [`fit_cell`] finds `M = R(tilt) [[m11, 0, m13],
+//! [0, m22, 0], [0, 0, 1]]`, where `R(tilt)` turns +z to the lobe's average direction tilted in
+//! the plane of incidence, minimising the L3 distance between the normalised lobe
+//! `f cos / norm` and the LTC (see [`lobe_samples`] for the metric and [`cell`] for the stages
+//! and their measured reasons). [`fit_table`] fits every cell on all cores and returns a
+//! [`FitReport`]; it prints nothing and reports progress through a callback.
 
 pub mod albedo;
 pub mod cell;
