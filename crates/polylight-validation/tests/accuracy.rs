@@ -1,14 +1,12 @@
 //! LTC specular accuracy of the shipped table (`LtcTable::ggx()`) against the Monte Carlo ground
 //! truth, bucket by bucket, compared with the authors' published table.
 //!
-//! What holds, measured on the thorough set (1440 configs, 2^21 samples; figures in the
-//! closing note of the core-engine issue): overall median and p90 relative error strictly
-//! below the published table's (0.92x, 0.96x); every view < 60 degree cell's median strictly
-//! below (0.57x-0.83x: the free frame tilt and the converged albedo); at 60 degrees and beyond,
-//! where both tables are fitted with the same frame and metric, medians tie within 4% and
-//! p90s within 2%; the p90 of alpha < 0.1 at view < 60 is 1.20x (7.1% vs 5.95%). The thorough
-//! test asserts exactly those facts as a regression guard (`TIE_MEDIAN`, `TIE_P90`); it does
-//! not claim "no bucket worse", which the ties at grazing views do not meet yet.
+//! What holds, measured on the thorough set (1440 configs, 2^21 samples per technique): overall
+//! median and p90 relative error strictly below the published table's (5.02% vs 7.47%, 0.67x;
+//! 59.9% vs 69.8%, 0.86x); every bucket's median strictly below (0.63x-0.97x); every bucket's
+//! p90 below or equal except one, alpha 0.1-0.4 beyond 80 degrees (93.8% vs 91.2%, 1.03x, where
+//! both tables miss most of the light of lights hugging the horizon). The thorough test asserts
+//! exactly that, with the one p90 allowed up to `TIE_P90` as a regression guard.
 //!
 //! The default suite (20 configs per cell) is too small for per-bucket medians to be stable, so
 //! it asserts the overall comparison, the diffuse and noise checks, and prints the report.
@@ -42,18 +40,16 @@ const SEED: u64 = 1;
 
 /// Reference noise must stay below this fraction of the LTC error it is judging, per bucket.
 const MAX_NOISE_TO_ERROR: f64 = 1.0 / 3.0;
-/// Thorough set: the most a bucket's median may exceed the published table's (measured worst
-/// 1.04, at grazing views where both tables use the same frame and metric).
-const TIE_MEDIAN: f64 = 1.05;
-/// Thorough set: the same for p90 (measured worst 1.20, alpha < 0.1 at view < 60).
-const TIE_P90: f64 = 1.25;
+/// Thorough set: the most a bucket's p90 may exceed the published table's (measured worst
+/// 1.03, alpha 0.1-0.4 beyond 80 degrees; every other bucket is at or below 1.0).
+const TIE_P90: f64 = 1.05;
 
 /// Which per-bucket claims a run can support.
 #[derive(Clone, Copy, PartialEq)]
 enum Claims {
     /// Overall only (small sets).
     Overall,
-    /// Overall, view < 60 medians strictly better, every bucket within the tie bands.
+    /// Overall, every bucket's median strictly better, every p90 within `TIE_P90`.
     Buckets,
 }
 
@@ -121,12 +117,11 @@ fn check(report: &AccuracyReport, claims: Claims) {
                     100.0 * p.p90
                 )
             };
-            let under_60 = row.name.contains("view<60") && row.name.starts_with("alpha");
-            if under_60 && row.ours.median >= p.median {
-                failures.push(format!("not strictly better below 60 degrees: {}", describe()));
+            if row.ours.median >= p.median {
+                failures.push(format!("median not strictly better: {}", describe()));
             }
-            if row.ours.median > TIE_MEDIAN * p.median || row.ours.p90 > TIE_P90 * p.p90 {
-                failures.push(format!("outside the tie bands: {}", describe()));
+            if row.ours.p90 > TIE_P90 * p.p90 {
+                failures.push(format!("p90 beyond {TIE_P90}x: {}", describe()));
             }
         }
     }
