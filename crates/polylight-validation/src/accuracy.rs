@@ -3,7 +3,7 @@
 //! For each [`Config`], [`run_accuracy`] computes, once, the reference specular integral
 //! ([`polylight_reference::specular_mis`], the estimator behind `reference(..).specular`, with
 //! `samples` per technique and a per-config seed) and the reference diffuse form factor
-//! ([`polylight_reference::diffuse_quadrature`]), then evaluates [`polylight::shade`] with the
+//! ([`polylight_reference::diffuse_quadrature`]), then evaluates [`polylight::shade()`] with the
 //! table under test and, if given, with the published table, against the same numbers.
 //!
 //! ## Rules
