@@ -1,5 +1,7 @@
-//! `polylight`: fit LTC tables and evaluate area-light shading from the command line.
+//! `polylight`: fit LTC tables, evaluate area-light shading and compare images from the command
+//! line.
 
+mod compare;
 mod eval;
 mod fit;
 
@@ -21,6 +23,8 @@ enum Command {
     Fit(fit::FitArgs),
     /// Evaluate shading queries read as JSON Lines on stdin.
     Eval(eval::EvalArgs),
+    /// Compare image A with reference image B: relative error, RMSE, a heat map.
+    Compare(compare::CompareArgs),
 }
 
 fn main() -> ExitCode {
@@ -28,6 +32,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Fit(args)) => fit::run(&args),
         Some(Command::Eval(args)) => eval::run(&args),
+        Some(Command::Compare(args)) => compare::run(&args),
         None => fit::run(&fit::FitArgs::default_job()),
     };
     match result {

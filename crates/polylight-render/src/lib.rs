@@ -1,0 +1,73 @@
+//! # polylight-render: scenes
+//!
+//! The scene files of polylight's renderers: a TOML format with a camera, glTF-style
+//! materials, built-in primitives and polygonal area lights, loaded by [`Scene::load`] and
+//! validated so that every error names the file, line and field, e.g.
+//! `scenes/foo.toml:12: light[2].vertices: needs at least 3 vertices, got 2`.
+//!
+//! ## The format
+//!
+//! World space is right-handed, y up, in metres. Unknown keys are errors; TOML's `nan` and
+//! `inf` are rejected wherever a number is read.
+//!
+//! - `[camera]`: `position`, `look_at` (`[x, y, z]`), `up` (default `[0, 1, 0]`),
+//!   `fov_y_deg` (vertical field of view in degrees, in (0, 180)), `exposure_ev` (stops,
+//!   default 0: radiance is multiplied by `2^exposure_ev` before tonemapping).
+//! - `[[material]]`: `name`, `base_color` (linear `[r, g, b]` in [0, 1]), `roughness`
+//!   (perceptual, [0, 1]; `alpha = roughness^2`), `metallic` ([0, 1], default 0). As in
+//!   glTF: diffuse colour `base_color * (1 - metallic)`, `f0 = mix(0.04, base_color, metallic)`.
+//! - `[[object]]`: `shape = "plane" | "box" | "sphere"`, `material = "name"`, and a
+//!   transform: `translation` (default 0), `rotation_deg` (Euler angles in degrees, applied
+//!   about the fixed x, then y, then z axes: `R = Rz Ry Rx`; default 0), `scale` (per axis,
+//!   non-zero, default 1); `world = translation + R (scale * local)`. The primitives are the
+//!   square `|x|, |z| <= 1` at `y = 0` with normal +y, the cube `[-1, 1]^3` and the unit
+//!   sphere, so `scale` gives half-extents or radii. `shape = "gltf"` (meshes from glTF files,
+//!   with `path`) is **not yet supported** and gives an error naming `object[i].shape`.
+//! - `[[light]]`: either `vertices = [[x, y, z], ...]` (world space, 3 to 16, planar and
+//!   simple, convex or not) or `shape = "rectangle" | "triangle" | "polygon"` (with
+//!   `sides = 3..16` for `polygon`) plus the object transform keys. Shapes lie in their local
+//!   xy-plane and emit toward local +z before the transform: the rectangle is `|x|, |y| <= 1`,
+//!   the triangle and polygons are regular and inscribed in the unit circle, first vertex at
+//!   +y. `color` (linear, >= 0, default `[1, 1, 1]`), `intensity` (>= 0), `two_sided`
+//!   (default false). **Units:** the light emits uniform radiance `color * intensity`, in
+//!   W/(sr m^2) per unit colour ([`Light::radiance`]). A one-sided light emits toward its
+//!   right-hand-rule (Newell) normal: world `vertices` are listed counter-clockwise as seen from
+//!   the lit side (polylight's convention); shape lights get that winding automatically, also
+//!   under a mirroring scale.
+//!
+//! ```toml
+//! [camera]
+//! position = [0, 2, 6]
+//! look_at = [0, 0.5, 0]
+//! fov_y_deg = 40
+//!
+//! [[material]]
+//! name = "floor"
+//! base_color = [0.5, 0.5, 0.5]
+//! roughness = 0.3
+//!
+//! [[object]]
+//! shape = "plane"
+//! scale = [10, 1, 10]
+//! material = "floor"
+//!
+//! [[light]]   # a 1 m x 0.5 m panel 2 m up, facing down
+//! shape = "rectangle"
+//! translation = [0, 2, 0]
+//! rotation_deg = [90, 0, 0]
+//! scale = [0.5, 0.25, 1]
+//! intensity = 10
+//!
+//! [[light]]   # a triangle in world space, lit side facing +z
+//! vertices = [[-1, 0.5, -2], [1, 0.5, -2], [0, 1.5, -2]]
+//! color = [1, 0.8, 0.6]
+//! intensity = 4
+//! two_sided = true
+//! ```
+//!
+//! The built-in [`Scene::default_scene`] and the files in the repository's `scenes/` folder
+//! (grazing, tiny, huge and many lights) are examples; a test parses every one.
+
+pub mod scene;
+
+pub use scene::{Camera, Light, LightShape, Material, Object, Scene, SceneError, Shape, Transform};
