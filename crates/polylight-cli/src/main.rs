@@ -1,9 +1,10 @@
-//! `polylight`: fit LTC tables, evaluate area-light shading and compare images from the command
-//! line.
+//! `polylight`: fit LTC tables, evaluate area-light shading, render scenes and compare images
+//! from the command line.
 
 mod compare;
 mod eval;
 mod fit;
+mod render;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -25,6 +26,8 @@ enum Command {
     Eval(eval::EvalArgs),
     /// Compare image A with reference image B: relative error, RMSE, a heat map.
     Compare(compare::CompareArgs),
+    /// Render a scene (TOML; default: the built-in scene) to EXR or PNG.
+    Render(render::RenderArgs),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +36,7 @@ fn main() -> ExitCode {
         Some(Command::Fit(args)) => fit::run(&args),
         Some(Command::Eval(args)) => eval::run(&args),
         Some(Command::Compare(args)) => compare::run(&args),
+        Some(Command::Render(args)) => render::run(&args),
         None => fit::run(&fit::FitArgs::default_job()),
     };
     match result {

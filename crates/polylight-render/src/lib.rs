@@ -1,11 +1,19 @@
-//! # polylight-render: scenes
+//! # polylight-render: scenes and the CPU renderer
 //!
-//! The scene files of polylight's renderers: a TOML format with a camera, glTF-style
-//! materials, built-in primitives and polygonal area lights, loaded by [`Scene::load`] and
-//! validated so that every error names the file, line and field, e.g.
+//! - Scenes ([`scene`]): the scene files of polylight's renderers, described below.
+//! - The CPU renderer ([`render_cpu`], [`cpu`]): pinhole primary rays ([`camera_ray`]) cast
+//!   against the analytic primitives ([`intersect`]), every light shaded at the hit point by
+//!   LTC (specular + diffuse, no shadows), rows in parallel; output linear HDR ([`HdrImage`]).
+//! - Image files ([`image_out`]): EXR (linear f32) or PNG (exposure, ACES fitted tonemap,
+//!   sRGB), by extension.
+//!
+//! ## Scenes
+//!
+//! A TOML format with a camera, glTF-style materials, built-in primitives and polygonal area
+//! lights, loaded by [`Scene::load`] and validated so that every error names the file, line and field, e.g.
 //! `scenes/foo.toml:12: light[2].vertices: needs at least 3 vertices, got 2`.
 //!
-//! ## The format
+//! ### The format
 //!
 //! World space is right-handed, y up, in metres. Unknown keys are errors; TOML's `nan` and
 //! `inf` are rejected wherever a number is read.
@@ -68,6 +76,16 @@
 //! The built-in [`Scene::default_scene`] and the files in the repository's `scenes/` folder
 //! (grazing, tiny, huge and many lights) are examples; a test parses every one.
 
+pub mod camera_ray;
+pub mod cpu;
+pub mod hdr_image;
+pub mod image_out;
+pub mod intersect;
 pub mod scene;
 
+pub use camera_ray::{CameraRays, Ray};
+pub use cpu::{CpuRender, PointShading, render_cpu, shade_point};
+pub use hdr_image::HdrImage;
+pub use image_out::{ImageFormat, ImageOutError, write_image};
+pub use intersect::{Hit, SceneGeometry};
 pub use scene::{Camera, Light, LightShape, Material, Object, Scene, SceneError, Shape, Transform};

@@ -1,0 +1,123 @@
+//! Writing an [`HdrImage`]: EXR (linear, f32) or PNG (exposed, tonemapped, sRGB), picked by
+//! the file's extension.
+//!
+//! The PNG pipeline, per pixel and channel, from linear radiance `x`:
+//! 1. exposure: `x * 2^exposure_ev` (the scene camera's `exposure_ev`);
+//! 2. tonemap: the ACES filmic curve fitted by Narkowicz ("ACES Filmic Tone Mapping Curve",
+//!    2016), `f(x) = x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14)`, clamped to [0, 1],
+//!    applied per channel ([`aces_fitted`]);
+//! 3. the sRGB OETF (IEC 61966-2-1): `12.92 y` for `y <= 0.0031308`, else
+//!    `1.055 y^(1/2.4) - 0.055` ([`srgb_oetf`]);
+//! 4. quantisation to 8 bits, `round(255 v)`.
+
+use crate::hdr_image::HdrImage;
+use std::path::{Path, PathBuf};
+
+/// Why an image could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum ImageOutError {
+    /// The extension is neither `.exr` nor `.png`.
+    #[error("{}: unknown image extension; use .exr (linear HDR) or .png (tonemapped)", .0.display())]
+    UnknownExtension(PathBuf),
+    /// The EXR encoder failed.
+    #[error("writing {}: {source}", path.display())]
+    Exr {
+        /// The file.
+        path: PathBuf,
+        /// The encoder's error.
+        source: exr::error::Error,
+    },
+    /// The PNG encoder failed.
+    #[error("writing {}: {source}", path.display())]
+    Png {
+        /// The file.
+        path: PathBuf,
+        /// The encoder's error.
+        source: image::ImageError,
+    },
+}
+
+/// The file formats [`write_image`] writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ImageFormat {
+    /// OpenEXR, linear RGB f32.
+    Exr,
+    /// PNG, 8-bit sRGB after exposure and tonemap.
+    Png,
+}
+
+impl ImageFormat {
+    /// The format `path`'s extension names (`exr` or `png`, any case).
+    pub fn from_path(path: &Path) -> Result<Self, ImageOutError> {
+        match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+            Some("exr") => Ok(Self::Exr),
+            Some("png") => Ok(Self::Png),
+            _ => Err(ImageOutError::UnknownExtension(path.to_owned())),
+        }
+    }
+}
+
+/// Writes `image` to `path` in the format its extension names; `exposure_ev` applies to PNG
+/// only (EXR keeps the linear radiance).
+pub fn write_image(path: &Path, image: &HdrImage, exposure_ev: f64) -> Result<(), ImageOutError> {
+    match ImageFormat::from_path(path)? {
+        ImageFormat::Exr => write_exr(path, image),
+        ImageFormat::Png => write_png(path, image, exposure_ev),
+    }
+}
+
+/// Writes linear RGB f32 channels `R`, `G`, `B`.
+pub fn write_exr(path: &Path, image: &HdrImage) -> Result<(), ImageOutError> {
+    let width = image.width as usize;
+    exr::prelude::write_rgb_file(path, width, image.height as usize, |x, y| {
+        let [r, g, b] = image.pixels[x + y * width];
+        (r, g, b)
+    })
+    .map_err(|source| ImageOutError::Exr { path: path.to_owned(), source })
+}
+
+/// Writes an 8-bit sRGB PNG: exposure `2^exposure_ev`, [`aces_fitted`], [`srgb_oetf`].
+pub fn write_png(path: &Path, image: &HdrImage, exposure_ev: f64) -> Result<(), ImageOutError> {
+    let bytes = tonemap_to_srgb8(image, exposure_ev);
+    image::save_buffer_with_format(
+        path,
+        &bytes,
+        image.width,
+        image.height,
+        image::ColorType::Rgb8,
+        image::ImageFormat::Png,
+    )
+    .map_err(|source| ImageOutError::Png { path: path.to_owned(), source })
+}
+
+/// The PNG's bytes, RGB row-major: the pipeline of the [module docs](self).
+#[must_use]
+pub fn tonemap_to_srgb8(image: &HdrImage, exposure_ev: f64) -> Vec<u8> {
+    let exposure = 2f64.powf(exposure_ev);
+    image
+        .pixels
+        .iter()
+        .flatten()
+        .map(|&x| (srgb_oetf(aces_fitted(f64::from(x) * exposure)) * 255.0).round() as u8)
+        .collect()
+}
+
+/// Narkowicz's fit of the ACES filmic curve (2016):
+/// `x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14)`, clamped to [0, 1]; 0 for negative or NaN
+/// input.
+#[must_use]
+pub fn aces_fitted(x: f64) -> f64 {
+    if x.is_nan() || x <= 0.0 {
+        return 0.0;
+    }
+    if x == f64::INFINITY {
+        return 1.0;
+    }
+    (x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0)
+}
+
+/// The sRGB opto-electronic transfer function (IEC 61966-2-1) of a linear value in [0, 1].
+#[must_use]
+pub fn srgb_oetf(y: f64) -> f64 {
+    if y <= 0.003_130_8 { 12.92 * y } else { 1.055 * y.powf(1.0 / 2.4) - 0.055 }
+}
