@@ -26,19 +26,6 @@ pub struct FitArgs {
     uniform_samples: u16,
 }
 
-impl FitArgs {
-    /// The built-in default job: the 64x64 table into the working directory.
-    pub fn default_job() -> Self {
-        Self {
-            size: 64,
-            out: PathBuf::from("polylight-ggx-64.pltc"),
-            quiet: false,
-            brdf_samples: 32,
-            uniform_samples: 16,
-        }
-    }
-}
-
 pub fn run(args: &FitArgs) -> Result<ExitCode> {
     let mut options = FitOptions { size: usize::from(args.size), ..FitOptions::default() };
     options.cell.brdf_samples_per_axis = usize::from(args.brdf_samples);

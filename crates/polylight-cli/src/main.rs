@@ -13,7 +13,7 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(name = "polylight", version, about)]
 struct Cli {
-    /// With no command, fits the default 64x64 GGX table to `polylight-ggx-64.pltc`.
+    /// With no command, renders the built-in default scene to `polylight.png` (as `render`).
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -37,7 +37,7 @@ fn main() -> ExitCode {
         Some(Command::Eval(args)) => eval::run(&args),
         Some(Command::Compare(args)) => compare::run(&args),
         Some(Command::Render(args)) => render::run(&args),
-        None => fit::run(&fit::FitArgs::default_job()),
+        None => render::run(&render::RenderArgs::default_job()),
     };
     match result {
         Ok(code) => code,

@@ -35,6 +35,14 @@ pub struct RenderArgs {
     height: u32,
 }
 
+impl RenderArgs {
+    /// The built-in default job (`polylight` with no arguments): the default scene at 1280x720
+    /// to `polylight.png`, on the best available backend.
+    pub fn default_job() -> Self {
+        Self { scene: None, out: PathBuf::from("polylight.png"), backend: None, width: 1280, height: 720 }
+    }
+}
+
 pub fn run(args: &RenderArgs) -> Result<ExitCode> {
     match args.backend {
         Some(Backend::Gpu) => bail!("the GPU backend is not built yet; use --backend cpu"),

@@ -93,3 +93,16 @@ fn an_unknown_extension_is_refused() {
     assert!(stderr(&out).contains("x.jpg: unknown image extension; use .exr"), "{}", stderr(&out));
     assert!(!dir.path("x.jpg").exists());
 }
+
+/// `polylight` with no arguments (the README's first command) renders the default scene.
+#[test]
+fn no_arguments_renders_the_default_scene() {
+    let dir = std::env::temp_dir().join(format!("polylight-noargs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_polylight")).current_dir(&dir).output().expect("run");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let png = dir.join("polylight.png");
+    let image = image::open(&png).expect("polylight.png is a readable PNG");
+    assert_eq!((image.width(), image.height()), (1280, 720));
+    std::fs::remove_dir_all(&dir).ok();
+}
