@@ -176,9 +176,13 @@ pub fn fit_cell(alpha: f64, cos_theta: f64, start: LobeParams, settings: &CellFi
         (x, value)
     };
     let (untilted, untilted_value) = run(&objective, [start.m11.ln(), start.m22.ln(), start.m13, 0.0], 0.0);
-    let leak = |x: &[f64; 4]| 1.0 - horizon_mass(params_of(x).m(direction).inverse());
-    let leak_bound = leak(&untilted);
-    let constrained = |x: &[f64; 4]| if leak(x) <= leak_bound { objective(x) } else { f64::INFINITY };
+    // M^-1 is built once per evaluation and serves both the leak and the distance.
+    let leak_of = |m_inv: DMat3| 1.0 - horizon_mass(m_inv);
+    let leak_bound = leak_of(params_of(&untilted).m(direction).inverse());
+    let constrained = |x: &[f64; 4]| {
+        let m_inv = params_of(x).m(direction).inverse();
+        if leak_of(m_inv) <= leak_bound { samples.distance(m_inv, Power::Three) } else { f64::INFINITY }
+    };
     let tilt_allowed = !isotropic && (alpha >= TILT_ALPHA_MIN || cos_theta < GRAZING_COS);
     let (x, value) = if tilt_allowed { run(&constrained, untilted, 0.05 * free) } else { (untilted, untilted_value) };
     let params = params_of(&x);
