@@ -69,12 +69,6 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
     if render.non_finite_pixels > 0 {
         eprintln!("polylight: warning: {} non-finite pixels written as 0", render.non_finite_pixels);
     }
-    if render.rejected_polygons > 0 {
-        eprintln!(
-            "polylight: warning: {} (pixel, light) pairs skipped: the light polygon was invalid seen from the pixel",
-            render.rejected_polygons
-        );
-    }
     write_image(&args.out, &render.image, scene.camera.exposure_ev)
         .with_context(|| format!("writing the render of {}", scene_name(args)))?;
     eprintln!("wrote {}", args.out.display());

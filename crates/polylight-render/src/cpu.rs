@@ -15,13 +15,13 @@
 //! world vertices taken relative to `p`. A view at or below the horizon (`n.v <= 0`) shades to
 //! black, as does a ray that hits nothing.
 
+use crate::Scene;
 use crate::camera_ray::CameraRays;
 use crate::hdr_image::HdrImage;
 use crate::intersect::{Hit, SceneGeometry};
-use crate::{Light, Scene};
 use glam::DVec3;
-use polylight::polygon::{MAX_VERTICES, form_factor};
-use polylight::{LtcTable, Polygon, PolygonError, ShadingFrame, Sides, SpecularLobe};
+use polylight::polygon::form_factor;
+use polylight::{LtcTable, ShadingFrame, Sides, SpecularLobe};
 use rayon::prelude::*;
 
 /// A CPU-rendered image and what went wrong while making it.
@@ -31,18 +31,6 @@ pub struct CpuRender {
     pub image: HdrImage,
     /// Pixels whose radiance was not finite, written as 0 (expected: none).
     pub non_finite_pixels: usize,
-    /// (pixel, light) pairs whose light polygon failed [`Polygon::new`] relative to the shading
-    /// point and so contributed 0 (expected: none; the scene validated every light).
-    pub rejected_polygons: usize,
-}
-
-/// Radiance toward the eye at one hit point.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct PointShading {
-    /// Linear RGB radiance.
-    pub radiance: DVec3,
-    /// Lights skipped because their polygon failed [`Polygon::new`].
-    pub rejected_polygons: usize,
 }
 
 /// Renders `scene` at `width x height` with the shipped GGX table, rows in parallel (rayon).
@@ -52,80 +40,57 @@ pub fn render_cpu(scene: &Scene, width: u32, height: u32) -> CpuRender {
     let geometry = SceneGeometry::new(scene);
     let table = LtcTable::ggx();
     let mut image = HdrImage::black(width, height);
-    let (non_finite_pixels, rejected_polygons) = image
+    let non_finite_pixels = image
         .pixels
         .par_chunks_mut(width.max(1) as usize)
         .enumerate()
         .map(|(y, row)| {
-            let mut counts = (0, 0);
+            let mut non_finite = 0;
             for (x, pixel) in row.iter_mut().enumerate() {
                 let ray = rays.ray(x as u32, y as u32);
                 let Some(hit) = geometry.intersect(&ray) else { continue };
-                let shaded = shade_point(scene, table, &hit, ray.origin);
-                counts.1 += shaded.rejected_polygons;
-                let rgb = shaded.radiance.as_vec3().to_array();
+                let rgb = shade_point(scene, table, &hit, ray.origin).as_vec3().to_array();
                 if rgb.iter().all(|c| c.is_finite()) {
                     *pixel = rgb;
                 } else {
-                    counts.0 += 1;
+                    non_finite += 1;
                 }
             }
-            counts
+            non_finite
         })
-        .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
-    CpuRender { image, non_finite_pixels, rejected_polygons }
+        .sum();
+    CpuRender { image, non_finite_pixels }
 }
 
-/// Shades `hit` as seen from `eye` by every light of `scene` (see the [module docs](self)).
+/// Linear RGB radiance toward `eye` at `hit` from every light of `scene` (see the
+/// [module docs](self)).
 #[must_use]
-pub fn shade_point(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3) -> PointShading {
-    let mut out = PointShading::default();
-    let Ok(frame) = ShadingFrame::new(hit.normal, eye - hit.position) else { return out };
+pub fn shade_point(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3) -> DVec3 {
+    let mut radiance = DVec3::ZERO;
+    let Ok(frame) = ShadingFrame::new(hit.normal, eye - hit.position) else { return radiance };
     let material = &scene.materials[hit.material];
-    let (alpha, view) = (material.alpha(), frame.local_view());
-    // The lobe depends on the view and material only: look it up once per point. `norm` and
-    // `fresnel` are the albedos at f0 = 1 and f0 = 0.
-    let lobe = SpecularLobe::new(table, alpha, 1.0, view);
-    let (norm, fresnel) = (lobe.albedo, SpecularLobe::new(table, alpha, 0.0, view).albedo);
-    let unit_lobe = SpecularLobe { albedo: 1.0, ..lobe };
+    // The lobe depends on the view and material only: one lookup per point, whose `norm` and
+    // `fresnel` give the specular albedo per colour channel.
+    let (lobe, entry) = SpecularLobe::unit(table, material.alpha(), frame.local_view());
+    let (norm, fresnel) = (f64::from(entry.norm), f64::from(entry.fresnel));
     let f0 = material.f0();
     let specular_albedo = f0 * norm + (DVec3::ONE - f0) * fresnel;
     let diffuse_color = material.diffuse_color();
+    let to_local = frame.to_local_matrix();
     for light in &scene.lights {
-        match light_polygon(light, &frame, hit.position) {
-            None => {}
-            Some(Err(_)) => out.rejected_polygons += 1,
-            Some(Ok((polygon, sides))) => {
-                let integral = unit_lobe.integrate(&polygon, sides);
-                let diffuse = form_factor(&polygon, sides);
-                out.radiance += light.radiance() * (diffuse_color * diffuse + specular_albedo * integral);
-            }
+        let sides = if light.two_sided { Sides::Two } else { Sides::One };
+        // One-sided and seen from behind or edge-on: exactly 0, as polylight gives.
+        if sides == Sides::One && (hit.position - light.vertices[0]).dot(light.normal()) <= 0.0 {
+            continue;
         }
+        let polygon = light.polygon.relative_to(hit.position, to_local);
+        // Entirely below the horizon: exactly 0 too.
+        if polygon.vertices().iter().all(|v| v.z <= 0.0) {
+            continue;
+        }
+        let integral = lobe.integrate(&polygon, sides);
+        let diffuse = form_factor(&polygon, sides);
+        radiance += light.radiance() * (diffuse_color * diffuse + specular_albedo * integral);
     }
-    out
-}
-
-/// `light` in the local frame of the shading point `position`: `None` where it contributes
-/// exactly 0 without building the polygon (one-sided and seen from behind or edge-on, or
-/// entirely below the horizon: the results `polylight` gives for these), else what
-/// [`Polygon::new`] says (it may refuse, e.g. when rounding makes the polygon degenerate).
-fn light_polygon(
-    light: &Light,
-    frame: &ShadingFrame,
-    position: DVec3,
-) -> Option<Result<(Polygon, Sides), PolygonError>> {
-    let sides = if light.two_sided { Sides::Two } else { Sides::One };
-    let mut local = [DVec3::ZERO; MAX_VERTICES];
-    let n = light.vertices.len().min(MAX_VERTICES);
-    for (l, v) in local.iter_mut().zip(&light.vertices) {
-        *l = frame.to_local(*v - position);
-    }
-    let local = &local[..n];
-    if local.iter().all(|v| v.z <= 0.0) {
-        return None;
-    }
-    if sides == Sides::One && (position - light.vertices[0]).dot(light.normal()) <= 0.0 {
-        return None;
-    }
-    Some(Polygon::new(local).map(|p| (p, sides)))
+    radiance
 }

@@ -84,7 +84,7 @@ pub mod intersect;
 pub mod scene;
 
 pub use camera_ray::{CameraRays, Ray};
-pub use cpu::{CpuRender, PointShading, render_cpu, shade_point};
+pub use cpu::{CpuRender, render_cpu, shade_point};
 pub use hdr_image::HdrImage;
 pub use image_out::{ImageFormat, ImageOutError, write_image};
 pub use intersect::{Hit, SceneGeometry};

@@ -1,6 +1,6 @@
 //! The local shading frame: normal +z, view in the xz-plane with V.x >= 0.
 
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 
 /// What is wrong with a normal or view direction.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
@@ -49,6 +49,12 @@ impl ShadingFrame {
     #[must_use]
     pub fn to_local(&self, p: DVec3) -> DVec3 {
         DVec3::new(p.dot(self.t1), p.dot(self.t2), p.dot(self.n))
+    }
+
+    /// The rotation that [`ShadingFrame::to_local`] applies: rows `T1`, `T2`, `N`.
+    #[must_use]
+    pub fn to_local_matrix(&self) -> DMat3 {
+        DMat3::from_cols(self.t1, self.t2, self.n).transpose()
     }
 
     /// The unit view in local coordinates: `(sin theta, 0, cos theta)`.

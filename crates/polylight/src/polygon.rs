@@ -90,9 +90,7 @@ impl Polygon {
             return Err(PolygonError::Degenerate);
         }
         let mut stored = [DVec3::ZERO; MAX_VERTICES];
-        let exponent = largest.log2().floor() as i32 + 1;
-        // Two factors, because 2^-exponent alone overflows for subnormal inputs.
-        let (half, rest) = (2f64.powi(-exponent / 2), 2f64.powi(-exponent - (-exponent / 2)));
+        let (half, rest) = power_of_two_scale(largest);
         for (s, v) in stored.iter_mut().zip(vertices) {
             *s = *v * half * rest;
         }
@@ -125,6 +123,25 @@ impl Polygon {
         Ok(Self { vertices: stored, len, normal, scale: half * rest })
     }
 
+    /// The same light seen from `origin` in a frame rotated by `rotation` (orthonormal, det +1):
+    /// vertex `v` becomes `rotation * (v - origin)`. A rigid motion keeps a polygon planar,
+    /// simple and non-degenerate, so nothing is validated again; only the power-of-two scale is
+    /// redone for the new coordinates. This is how a renderer moves one validated light to every
+    /// shading point.
+    #[must_use]
+    pub fn relative_to(&self, origin: DVec3, rotation: DMat3) -> Self {
+        let mut moved = [DVec3::ZERO; MAX_VERTICES];
+        for (m, v) in moved.iter_mut().zip(self.vertices()) {
+            *m = rotation * (*v / self.scale - origin);
+        }
+        let largest = moved[..self.len].iter().map(|v| v.abs().max_element()).fold(0.0, f64::max);
+        let (half, rest) = power_of_two_scale(largest);
+        for m in &mut moved[..self.len] {
+            *m = *m * half * rest;
+        }
+        Self { vertices: moved, len: self.len, normal: rotation * self.normal, scale: half * rest }
+    }
+
     /// The vertices, in the order given, scaled by a power of two (see [`Polygon::new`]).
     #[must_use]
     pub fn vertices(&self) -> &[DVec3] {
@@ -150,6 +167,17 @@ impl Polygon {
         let centroid = self.vertices().iter().copied().sum::<DVec3>() / self.len as f64;
         -centroid.dot(self.normal)
     }
+}
+
+/// Two powers of two whose product brings `largest` (> 0) into [0.5, 1); two factors, because
+/// the single factor overflows for subnormal inputs. A zero `largest` (all vertices at the
+/// origin, possible only after moving a light onto its shading point) gives (1, 1).
+fn power_of_two_scale(largest: f64) -> (f64, f64) {
+    if largest == 0.0 {
+        return (1.0, 1.0);
+    }
+    let exponent = largest.log2().floor() as i32 + 1;
+    (2f64.powi(-exponent / 2), 2f64.powi(-exponent - (-exponent / 2)))
 }
 
 /// Newell's normal: twice the vector area of the polygon (exact for planar simple polygons,

@@ -2,7 +2,7 @@
 
 use crate::brdf::Ggx;
 use crate::polygon::{Polygon, Sides, form_factor, transformed_form_factor};
-use crate::table::LtcTable;
+use crate::table::{LtcTable, TableEntry};
 use glam::{DMat3, DVec3};
 
 /// Specular and diffuse response of a point to a light of unit radiance.
@@ -28,13 +28,21 @@ impl SpecularLobe {
     /// unit local view (normal +z; any azimuth, z clamped to [0, 1]).
     #[must_use]
     pub fn new(table: &LtcTable, alpha: f64, f0: f64, view: DVec3) -> Self {
+        let (lobe, entry) = Self::unit(table, alpha, view);
+        Self { albedo: entry.albedo(f0), ..lobe }
+    }
+
+    /// The lobe with albedo 1, and the filtered table entry it came from (whose `norm` and
+    /// `fresnel` give the albedo for any f0, e.g. per colour channel), from one lookup.
+    #[must_use]
+    pub fn unit(table: &LtcTable, alpha: f64, view: DVec3) -> (Self, TableEntry) {
         let roughness = Ggx::new(alpha).alpha().sqrt();
         let entry = table.lookup(roughness as f32, view.z as f32);
         // Rotate about z so the view's azimuth is 0, the frame the table was fitted in.
         let azimuth = DVec3::new(view.x, view.y, 0.0).try_normalize().unwrap_or(DVec3::X);
         let to_view_frame =
             DMat3::from_cols(DVec3::new(azimuth.x, -azimuth.y, 0.0), DVec3::new(azimuth.y, azimuth.x, 0.0), DVec3::Z);
-        Self { m_inv: entry.m_inv_matrix() * to_view_frame, albedo: entry.albedo(f0) }
+        (Self { m_inv: entry.m_inv_matrix() * to_view_frame, albedo: 1.0 }, entry)
     }
 
     /// The LTC specular integral times the albedo, light clipped to the horizon first.

@@ -700,3 +700,26 @@ fn sixteen_gon_clipped_twice_stays_within_capacity() {
     });
     assert!((got - want).abs() <= 1e-10 * want, "16-gon LTC integral {got:.15}, area quadrature {want:.15}");
 }
+
+/// Moving a validated light to a shading point by `relative_to` gives the polygon that
+/// validating the moved vertices gives: same vertices, normal and integrals.
+#[test]
+fn relative_to_matches_validating_the_moved_vertices() {
+    let (centre, u, w) = (DVec3::new(0.0, 3.0, 2.0), DVec3::new(1.0, 0.1, 0.0), DVec3::new(0.0, 0.2, 1.0));
+    let world = [(-1.0, -1.0), (1.5, -1.0), (1.0, 1.0), (-0.5, 1.2)].map(|(a, b)| centre + a * u + b * w);
+    let light = Polygon::new(&world).expect("valid");
+    let rotation = glam::DMat3::from_euler(glam::EulerRot::XYZ, 0.3, -1.1, 2.0);
+    for origin in [DVec3::ZERO, DVec3::new(0.2, -0.4, 1.0), DVec3::new(1e5, -3e4, 2e5)] {
+        let moved = light.relative_to(origin, rotation);
+        let local: Vec<DVec3> = world.iter().map(|v| rotation * (*v - origin)).collect();
+        let validated = Polygon::new(&local).expect("a rigid motion keeps it valid");
+        for sides in [Sides::One, Sides::Two] {
+            let (a, b) = (form_factor(&moved, sides), form_factor(&validated, sides));
+            assert!((a - b).abs() <= 1e-9 * b.abs().max(1e-300), "origin {origin}: {a} vs {b}");
+        }
+        // Rounding of the moved coordinates: about eps * |origin| / size, 1e-11 at 2e5.
+        let normal_error = (moved.normal() - validated.normal()).length();
+        assert!(normal_error < 1e-9, "origin {origin}: normals differ by {normal_error:e}");
+        assert!((moved.origin_side() - validated.origin_side()).abs() <= 1e-9 * validated.origin_side().abs());
+    }
+}

@@ -63,6 +63,10 @@ pub struct Light {
     pub intensity: f64,
     /// Emits on both sides (default false).
     pub two_sided: bool,
+    /// The validated world-space polygon of `vertices`, built once when the scene is read so a
+    /// renderer can move it to each shading point without validating again
+    /// ([`Polygon::relative_to`]).
+    pub polygon: Polygon,
 }
 
 impl Light {
@@ -75,7 +79,7 @@ impl Light {
     /// Unit right-hand-rule (Newell) normal: the emitting side of a one-sided light.
     #[must_use]
     pub fn normal(&self) -> DVec3 {
-        newell_normal(&self.vertices).normalize()
+        self.polygon.normal()
     }
 
     pub(crate) fn parse(
@@ -85,7 +89,7 @@ impl Light {
         table: std::ops::Range<usize>,
     ) -> Result<Self, SceneError> {
         let field = |key: &str| format!("{at}.{key}");
-        let vertices = match (&raw.vertices, &raw.shape) {
+        let (vertices, polygon) = match (&raw.vertices, &raw.shape) {
             (Some(_), Some(shape)) => {
                 return Err(src.error(shape.span(), field("shape"), "give either `vertices` or `shape`, not both"));
             }
@@ -131,8 +135,9 @@ impl Light {
                     .enumerate()
                     .map(|(i, v)| src.vec3(v, &format!("{at}.vertices[{i}]")))
                     .collect::<Result<Vec<_>, _>>()?;
-                Polygon::new(&world).map_err(|e| src.error(vertices.span(), field("vertices"), e.to_string()))?;
-                world
+                let polygon =
+                    Polygon::new(&world).map_err(|e| src.error(vertices.span(), field("vertices"), e.to_string()))?;
+                (world, polygon)
             }
             (None, Some(shape)) => {
                 let shape_value = match (*shape.get_ref(), &raw.sides) {
@@ -167,10 +172,10 @@ impl Light {
                 if m.transform_vector3(DVec3::Z).dot(newell_normal(&world)) < 0.0 {
                     world.reverse();
                 }
-                Polygon::new(&world).map_err(|e| {
+                let polygon = Polygon::new(&world).map_err(|e| {
                     src.error(shape.span(), field("shape"), format!("the transformed shape is invalid: {e}"))
                 })?;
-                world
+                (world, polygon)
             }
         };
         let color = raw.color.as_ref().map_or(Ok(DVec3::ONE), |c| src.color(c, &field("color")))?;
@@ -179,6 +184,6 @@ impl Light {
             return Err(src.error(raw.intensity.span(), field("intensity"), format!("must be >= 0, got {intensity}")));
         }
         let two_sided = raw.two_sided.as_ref().is_some_and(|t| *t.get_ref());
-        Ok(Self { vertices, color, intensity, two_sided })
+        Ok(Self { vertices, color, intensity, two_sided, polygon })
     }
 }
