@@ -1,30 +1,11 @@
 //! Integration tests of `polylight render`: PNG and EXR output, the GPU backend's refusal,
 //! bad scene files and unknown extensions.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::TempDir;
+use std::path::Path;
 use std::process::{Command, Output};
-
-/// A folder under the system's temporary folder, unique to this process and test, removed on
-/// drop.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(name: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("polylight-render-cli-{}-{name}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("create temp dir");
-        Self(dir)
-    }
-
-    fn path(&self, file: &str) -> PathBuf {
-        self.0.join(file)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
 
 fn render(args: &[&str], dir: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_polylight"))
@@ -44,8 +25,10 @@ fn renders_png_and_exr_on_the_cpu() {
     let dir = TempDir::new("ok");
     for name in ["x.png", "x.exr"] {
         let file = dir.path(name);
-        let out =
-            render(&["--backend", "cpu", "--width", "64", "--height", "36", "--out", file.to_str().unwrap()], &dir.0);
+        let out = render(
+            &["--backend", "cpu", "--width", "64", "--height", "36", "--out", file.to_str().unwrap()],
+            dir.dir(),
+        );
         assert!(out.status.success(), "{name}: {}", stderr(&out));
         assert!(stderr(&out).contains("rendered 64x36 on the CPU in"), "{}", stderr(&out));
         assert!(std::fs::metadata(&file).unwrap().len() > 0);
@@ -57,7 +40,7 @@ fn renders_png_and_exr_on_the_cpu() {
 #[test]
 fn without_a_backend_it_says_it_uses_the_cpu_and_writes_polylight_png() {
     let dir = TempDir::new("default");
-    let out = render(&["--width", "16", "--height", "9"], &dir.0);
+    let out = render(&["--width", "16", "--height", "9"], dir.dir());
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(stderr(&out).contains("rendering on the CPU (GPU backend not built yet)"), "{}", stderr(&out));
     assert!(dir.path("polylight.png").is_file());
@@ -66,7 +49,7 @@ fn without_a_backend_it_says_it_uses_the_cpu_and_writes_polylight_png() {
 #[test]
 fn gpu_backend_is_refused_with_a_message() {
     let dir = TempDir::new("gpu");
-    let out = render(&["--backend", "gpu", "--width", "8", "--height", "8"], &dir.0);
+    let out = render(&["--backend", "gpu", "--width", "8", "--height", "8"], dir.dir());
     assert!(!out.status.success());
     assert!(stderr(&out).contains("the GPU backend is not built yet; use --backend cpu"), "{}", stderr(&out));
     assert!(!dir.path("polylight.png").exists());
@@ -77,10 +60,10 @@ fn a_bad_scene_file_is_named() {
     let dir = TempDir::new("bad");
     let scene = dir.path("broken.toml");
     std::fs::write(&scene, "[camera]\nposition = [0, 1, 2]\n").unwrap();
-    let out = render(&[scene.to_str().unwrap(), "--width", "8", "--height", "8"], &dir.0);
+    let out = render(&[scene.to_str().unwrap(), "--width", "8", "--height", "8"], dir.dir());
     assert!(!out.status.success());
     assert!(stderr(&out).contains("broken.toml"), "{}", stderr(&out));
-    let missing = render(&["nowhere.toml", "--width", "8", "--height", "8"], &dir.0);
+    let missing = render(&["nowhere.toml", "--width", "8", "--height", "8"], dir.dir());
     assert!(!missing.status.success());
     assert!(stderr(&missing).contains("nowhere.toml"), "{}", stderr(&missing));
 }
@@ -88,7 +71,7 @@ fn a_bad_scene_file_is_named() {
 #[test]
 fn an_unknown_extension_is_refused() {
     let dir = TempDir::new("ext");
-    let out = render(&["--backend", "cpu", "--width", "8", "--height", "8", "--out", "x.jpg"], &dir.0);
+    let out = render(&["--backend", "cpu", "--width", "8", "--height", "8", "--out", "x.jpg"], dir.dir());
     assert!(!out.status.success());
     assert!(stderr(&out).contains("x.jpg: unknown image extension; use .exr"), "{}", stderr(&out));
     assert!(!dir.path("x.jpg").exists());
@@ -97,12 +80,10 @@ fn an_unknown_extension_is_refused() {
 /// `polylight` with no arguments (the README's first command) renders the default scene.
 #[test]
 fn no_arguments_renders_the_default_scene() {
-    let dir = std::env::temp_dir().join(format!("polylight-noargs-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_polylight")).current_dir(&dir).output().expect("run");
+    let dir = TempDir::new("noargs");
+    let out = Command::new(env!("CARGO_BIN_EXE_polylight")).current_dir(dir.dir()).output().expect("run");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let png = dir.join("polylight.png");
+    let png = dir.path("polylight.png");
     let image = image::open(&png).expect("polylight.png is a readable PNG");
     assert_eq!((image.width(), image.height()), (1280, 720));
-    std::fs::remove_dir_all(&dir).ok();
 }
