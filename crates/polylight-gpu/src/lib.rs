@@ -1,0 +1,1 @@
+//! # polylight-gpu: the wgpu/WGSL renderer (under construction)
