@@ -121,7 +121,9 @@ fn every_scene_matches_its_golden_image() {
         }
         let (outliers, worst) = compare(&render.image, &golden);
         let allowed = (MAX_OUTLIER_FRACTION * (WIDTH * HEIGHT) as f64) as usize;
-        println!("{name}: {outliers} pixels outside tolerance (allowed {allowed}), worst relative difference {worst:.2e}");
+        println!(
+            "{name}: {outliers} pixels outside tolerance (allowed {allowed}), worst relative difference {worst:.2e}"
+        );
         if outliers > allowed {
             failures.push(format!("{name}: {outliers} pixels differ from the golden (allowed {allowed})"));
         }
