@@ -1,7 +1,8 @@
 //! `polylight render`: render a scene to EXR or PNG.
 
-use anyhow::{Context, Result, bail};
-use polylight_render::{ImageFormat, Scene, render_cpu, write_image};
+use anyhow::{Context, Result};
+use polylight_gpu::{GpuError, GpuRenderer};
+use polylight_render::{HdrImage, ImageFormat, Scene, render_cpu, write_image};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -9,7 +10,8 @@ use std::time::Instant;
 /// Which renderer to use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Backend {
-    /// wgpu (not built yet).
+    /// wgpu: rasterised visibility, LTC shading in WGSL (any Vulkan, Metal, DX12 or GL adapter,
+    /// including the llvmpipe software rasteriser).
     Gpu,
     /// The CPU ray caster with LTC shading.
     Cpu,
@@ -24,7 +26,7 @@ pub struct RenderArgs {
     /// (exposure, ACES fitted tonemap, sRGB, 8-bit).
     #[arg(long, default_value = "polylight.png")]
     out: PathBuf,
-    /// Renderer [default: the GPU where one is built, else the CPU; today the CPU].
+    /// Renderer [default: the GPU when wgpu finds an adapter, else the CPU].
     #[arg(long, value_enum)]
     backend: Option<Backend>,
     /// Image width in pixels.
@@ -44,32 +46,61 @@ impl RenderArgs {
 }
 
 pub fn run(args: &RenderArgs) -> Result<ExitCode> {
-    match args.backend {
-        Some(Backend::Gpu) => bail!("the GPU backend is not built yet; use --backend cpu"),
-        Some(Backend::Cpu) => {}
-        None => eprintln!("polylight: rendering on the CPU (GPU backend not built yet)"),
-    }
     // Refuse a bad extension before spending time on the render.
     ImageFormat::from_path(&args.out)?;
     let scene = match &args.scene {
         Some(path) => Scene::load(path)?,
         None => Scene::default_scene(),
     };
+    let gpu = match args.backend {
+        Some(Backend::Cpu) => None,
+        Some(Backend::Gpu) => Some(GpuRenderer::new().context("--backend gpu")?),
+        None => match GpuRenderer::new() {
+            Ok(gpu) => Some(gpu),
+            Err(GpuError::NoAdapter(why)) => {
+                eprintln!("polylight: no GPU adapter ({why}): rendering on the CPU");
+                None
+            }
+            Err(e) => {
+                eprintln!("polylight: {e}: rendering on the CPU");
+                None
+            }
+        },
+    };
     let start = Instant::now();
-    let render = render_cpu(&scene, args.width, args.height);
-    let elapsed = start.elapsed();
+    let (image, non_finite_pixels, device) = match &gpu {
+        Some(gpu) => {
+            eprintln!("polylight: rendering on the GPU ({}, {:?})", gpu.adapter_name(), gpu.backend());
+            let render = gpu
+                .render_detailed(&scene, args.width, args.height)
+                .with_context(|| format!("rendering {} on the GPU", scene_name(args)))?;
+            (render.image, render.non_finite_pixels, "the GPU")
+        }
+        None => {
+            let render = render_cpu(&scene, args.width, args.height);
+            (render.image, render.non_finite_pixels, "the CPU")
+        }
+    };
+    report(args, &scene, device, start.elapsed(), non_finite_pixels);
+    write(args, &scene, &image)
+}
+
+fn report(args: &RenderArgs, scene: &Scene, device: &str, elapsed: std::time::Duration, non_finite_pixels: usize) {
     eprintln!(
-        "rendered {}x{} on the CPU in {:.1} ms ({} lights, {} objects)",
+        "rendered {}x{} on {device} in {:.1} ms ({} lights, {} objects)",
         args.width,
         args.height,
         elapsed.as_secs_f64() * 1e3,
         scene.lights.len(),
         scene.objects.len()
     );
-    if render.non_finite_pixels > 0 {
-        eprintln!("polylight: warning: {} non-finite pixels written as 0", render.non_finite_pixels);
+    if non_finite_pixels > 0 {
+        eprintln!("polylight: warning: {non_finite_pixels} non-finite pixels written as 0");
     }
-    write_image(&args.out, &render.image, scene.camera.exposure_ev)
+}
+
+fn write(args: &RenderArgs, scene: &Scene, image: &HdrImage) -> Result<ExitCode> {
+    write_image(&args.out, image, scene.camera.exposure_ev)
         .with_context(|| format!("writing the render of {}", scene_name(args)))?;
     eprintln!("wrote {}", args.out.display());
     Ok(ExitCode::SUCCESS)

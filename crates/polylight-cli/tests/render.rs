@@ -1,4 +1,4 @@
-//! Integration tests of `polylight render`: PNG and EXR output, the GPU backend's refusal,
+//! Integration tests of `polylight render`: PNG and EXR output, backend choice (GPU or CPU),
 //! bad scene files and unknown extensions.
 
 mod common;
@@ -38,21 +38,34 @@ fn renders_png_and_exr_on_the_cpu() {
 }
 
 #[test]
-fn without_a_backend_it_says_it_uses_the_cpu_and_writes_polylight_png() {
+fn without_a_backend_it_says_which_it_used_and_writes_polylight_png() {
     let dir = TempDir::new("default");
     let out = render(&["--width", "16", "--height", "9"], dir.dir());
     assert!(out.status.success(), "{}", stderr(&out));
-    assert!(stderr(&out).contains("rendering on the CPU (GPU backend not built yet)"), "{}", stderr(&out));
+    let err = stderr(&out);
+    let gpu = err.contains("polylight: rendering on the GPU (") && err.contains("rendered 16x9 on the GPU in");
+    let cpu = err.contains("polylight: no GPU adapter (") && err.contains("): rendering on the CPU");
+    assert!(gpu != cpu, "says neither or both: {err}");
     assert!(dir.path("polylight.png").is_file());
 }
 
+/// `--backend gpu` renders where wgpu finds an adapter; without one it fails with a message
+/// pointing at `--backend cpu`, and the test is skipped (failed with POLYLIGHT_REQUIRE_GPU=1).
 #[test]
-fn gpu_backend_is_refused_with_a_message() {
+fn gpu_backend_renders_or_names_the_missing_adapter() {
     let dir = TempDir::new("gpu");
     let out = render(&["--backend", "gpu", "--width", "8", "--height", "8"], dir.dir());
-    assert!(!out.status.success());
-    assert!(stderr(&out).contains("the GPU backend is not built yet; use --backend cpu"), "{}", stderr(&out));
-    assert!(!dir.path("polylight.png").exists());
+    let err = stderr(&out);
+    if !out.status.success() {
+        assert!(err.contains("no GPU adapter found") && err.contains("use --backend cpu"), "{err}");
+        assert!(!dir.path("polylight.png").exists());
+        assert!(std::env::var("POLYLIGHT_REQUIRE_GPU").as_deref() != Ok("1"), "no GPU adapter: {err}");
+        eprintln!("gpu_backend_renders_or_names_the_missing_adapter: skipped, no GPU adapter");
+        return;
+    }
+    assert!(err.contains("rendered 8x8 on the GPU in"), "{err}");
+    let png = image::open(dir.path("polylight.png")).expect("a readable PNG");
+    assert_eq!((png.width(), png.height()), (8, 8));
 }
 
 #[test]

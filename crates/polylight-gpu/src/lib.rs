@@ -1,1 +1,71 @@
-//! # polylight-gpu: the wgpu/WGSL renderer (under construction)
+//! # polylight-gpu: the wgpu/WGSL renderer
+//!
+//! A headless renderer of polylight scenes on any wgpu adapter (Vulkan, Metal, DX12, GL; on a
+//! machine without a GPU, Mesa's llvmpipe/lavapipe): [`GpuRenderer::new`] opens the adapter,
+//! [`GpuRenderer::render`] returns the same linear HDR [`polylight_render::HdrImage`] as
+//! `polylight_render::render_cpu` (row-major from the top-left pixel, pixel-centre pinhole
+//! rays), computed with the same math as `polylight_render::shade_point` in f32.
+//!
+//! ## Two passes
+//!
+//! 1. **Visibility** (`shaders/visibility.wgsl`): each object's proxy triangles are rasterised
+//!    (the plane square as 2 triangles, a box as 12, a sphere as its bounding cube, grown by
+//!    [`gpu_types::PROXY_GROWTH`]; mesh triangles as they are). For the analytic primitives the
+//!    fragment recomputes the pixel's ray exactly as `CameraRays` does and intersects the
+//!    primitive in its local space (eye transformed on the host in f64), so silhouettes and
+//!    normals are those of the CPU's `intersect.rs` (ray-cast impostors); it discards misses
+//!    and writes `frag_depth = 1 / (1 + t)` (depth compare Greater). Mesh fragments take the
+//!    interpolated normal, two-sided like the CPU's. Output: a G-buffer of world normal and ray
+//!    distance `t` (Rgba32Float) and object index + 1 (R32Uint, 0 = nothing).
+//! 2. **Shading** (`shaders/shade.wgsl`): a full-screen triangle; each pixel rebuilds its hit
+//!    point `eye + t dir`, the frame `T1 = normalize(V - N (N.V))`, `T2 = N x T1`, looks the
+//!    LTC table up with `LtcTable::lookup`'s uv mapping, and for every light clips the polygon
+//!    to the horizon, transforms it by `M^-1`, clips again and sums the edge integrals with the
+//!    rational `theta_over_sin_fast` (diffuse: the horizon-clipped contour with `M = I`).
+//!    Specular is `I (f0 norm + (1 - f0) fresnel)` per channel. Output: Rgba32Float, rgb the
+//!    radiance, alpha the object index + 1, negated where the radiance was not finite (then
+//!    written as 0 and counted in [`GpuRender::non_finite_pixels`]).
+//!
+//! f32 needs two care points the f64 code does not: polygon vertices are stored as offsets from
+//! their centroid and edges are summed from differences of those offsets, so a small light far
+//! away keeps its shape; and `sin^2` for the edge integral comes from `|a x b|^2`, not
+//! `1 - cos^2`, which cancels for nearly opposite vertices.
+//!
+//! ## Binding layout (group 0)
+//!
+//! | binding | pass | resource |
+//! |---|---|---|
+//! | 0 | both | uniform `Frame` ([`gpu_types::FrameUniform`]): eye, camera basis, size, light count |
+//! | 1 | both | storage `array<Object>` ([`gpu_types::ObjectData`]) |
+//! | 2 | shade | storage `array<Material>` ([`gpu_types::MaterialData`]) |
+//! | 3 | shade | storage `array<Light>` ([`gpu_types::LightData`], up to 16 vertices each, any count) |
+//! | 4 | shade | `texture_2d_array<f32>`: the LTC table, layer 0 `M^-1 (x, y, z, w)`, layer 1 `(norm, fresnel)` |
+//! | 5 | shade | linear clamp-to-edge sampler |
+//! | 6 | shade | G-buffer normal + t (`texture_2d<f32>`, unfilterable) |
+//! | 7 | shade | G-buffer object index + 1 (`texture_2d<u32>`) |
+//!
+//! Vertex buffer of the visibility pass: [`gpu_types::Vertex`] (position, object, normal,
+//! face normal). Every host struct's size and offsets are tested against naga's layout of
+//! the WGSL (`tests/layout.rs`), and both modules are validated and translated to SPIR-V by naga.
+//!
+//! ## Fallbacks
+//!
+//! - **Backends**: `WGPU_BACKEND` (e.g. `vulkan`, `gl`) picks them; unset, all are tried.
+//!   No adapter gives [`GpuError::NoAdapter`] (the CLI then renders on the CPU).
+//! - **Table format** ([`TableFormat`]): Rgba32Float with linear filtering when the adapter has
+//!   `FLOAT32_FILTERABLE` (llvmpipe/Vulkan does), else Rgba16Float (`half`), which rounds each
+//!   entry by up to 2^-11; [`GpuRenderer::table_format`] says which one is in use.
+//! - The G-buffer and output need Rgba32Float and R32Uint render targets (all of Vulkan, Metal,
+//!   DX12 have them); an adapter without gives [`GpuError::Unsupported`].
+
+mod error;
+mod frame;
+pub mod gpu_types;
+mod renderer;
+pub mod shaders;
+pub mod table;
+
+pub use error::GpuError;
+pub use frame::{GpuFrame, GpuRender};
+pub use renderer::GpuRenderer;
+pub use table::TableFormat;

@@ -45,6 +45,7 @@ mod specular;
 pub use diffuse::{diffuse_cosine_sampling, diffuse_light_sampling, diffuse_mis};
 pub use error::ReferenceError;
 pub use estimate::Estimate;
+pub use light::PreparedLight;
 pub use quadrature::diffuse_quadrature;
 pub use query::{ALPHA_MAX, ALPHA_MIN, Query};
 pub use specular::{directional_albedo, specular_brdf_sampling, specular_light_sampling, specular_mis};

@@ -8,9 +8,9 @@ use glam::DVec3;
 
 /// An emitter that can contribute to the shading point at the origin.
 #[derive(Clone, Debug)]
-pub(crate) struct PreparedLight {
+pub struct PreparedLight {
     /// The full polygon (used for ray intersection).
-    pub polygon: PlanarPolygon,
+    pub(crate) polygon: PlanarPolygon,
     /// Triangles covering the polygon clipped to `z >= 0`.
     pub triangles: Vec<[DVec3; 3]>,
     /// Running sums of the triangle areas (last entry = `area`).
@@ -32,7 +32,7 @@ impl PreparedLight {
     /// `z >= 0`; this is the same region as clipping the polygon first, but
     /// never produces the zero-width bridges that clipping a non-convex
     /// polygon can create.
-    pub(crate) fn new(vertices: &[DVec3], two_sided: bool) -> Result<Option<Self>, ReferenceError> {
+    pub fn new(vertices: &[DVec3], two_sided: bool) -> Result<Option<Self>, ReferenceError> {
         let Some(polygon) = PlanarPolygon::new(vertices)? else {
             return Ok(None);
         };
@@ -69,7 +69,7 @@ impl PreparedLight {
     /// density `pdf_w = pdf_A d^2 / |cos theta_light| = d^3 / (A h)`
     /// (`d` = distance, `h` = plane distance, since `|n . p| = h` on the
     /// plane).
-    pub(crate) fn sample(&self, u0: f64, u1: f64, u2: f64) -> (DVec3, f64) {
+    pub fn sample(&self, u0: f64, u1: f64, u2: f64) -> (DVec3, f64) {
         let x = u0 * self.area;
         let k = self.cumulative.partition_point(|&c| c <= x).min(self.triangles.len() - 1);
         let [a, b, c] = self.triangles[k];
@@ -82,7 +82,7 @@ impl PreparedLight {
     /// Solid-angle density of [`Self::sample`] in the unit direction `l`:
     /// `Some(pdf)` if the ray from the origin along `l` hits the clipped
     /// polygon (i.e. hits the polygon with `l.z > 0`), `None` otherwise.
-    pub(crate) fn pdf(&self, l: DVec3) -> Option<f64> {
+    pub fn pdf(&self, l: DVec3) -> Option<f64> {
         if l.z.is_nan() || l.z <= 0.0 {
             return None;
         }

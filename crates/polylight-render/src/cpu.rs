@@ -19,6 +19,7 @@ use crate::Scene;
 use crate::camera_ray::CameraRays;
 use crate::hdr_image::HdrImage;
 use crate::intersect::{Hit, SceneGeometry};
+use crate::simd::{GBuffer, KernelLight, MaterialTables, shade_gbuffer};
 use glam::DVec3;
 use polylight::polygon::form_factor;
 use polylight::{LtcTable, ShadingFrame, Sides, SpecularLobe};
@@ -33,9 +34,55 @@ pub struct CpuRender {
     pub non_finite_pixels: usize,
 }
 
-/// Renders `scene` at `width x height` with the shipped GGX table, rows in parallel (rayon).
+/// Renders `scene` at `width x height` with the shipped GGX table, rows in parallel (rayon):
+/// each row's primary visibility fills a G-buffer ([`visibility_row`]), which the f32 SIMD
+/// kernel ([`crate::simd::shade_gbuffer`]) shades while it is still in cache. The kernel
+/// computes [`shade_point`] in f32 (see [`crate::simd`] for how close it is).
 #[must_use]
 pub fn render_cpu(scene: &Scene, width: u32, height: u32) -> CpuRender {
+    let rays = CameraRays::new(&scene.camera, width, height);
+    let geometry = SceneGeometry::new(scene);
+    let tables = MaterialTables::new(LtcTable::ggx(), &scene.materials);
+    let lights: Vec<KernelLight> = scene.lights.iter().map(|l| KernelLight::new(l, scene.camera.position)).collect();
+    let mut image = HdrImage::black(width, height);
+    let row_len = width.max(1) as usize;
+    let non_finite_pixels = image
+        .pixels
+        .par_chunks_mut(row_len)
+        .enumerate()
+        .map_init(
+            || GBuffer::with_capacity(row_len),
+            |gbuffer, (y, row)| {
+                visibility_row(&geometry, &rays, scene.camera.position, y as u32, row.len() as u32, gbuffer);
+                shade_gbuffer(gbuffer, &tables, &lights, row)
+            },
+        )
+        .sum();
+    CpuRender { image, non_finite_pixels }
+}
+
+/// Primary visibility of image row `y` (pixels `0..width`): casts the pixel-centre rays and
+/// writes the hits, relative to `eye`, into `gbuffer` (cleared first, padded after).
+pub fn visibility_row(
+    geometry: &SceneGeometry,
+    rays: &CameraRays,
+    eye: DVec3,
+    y: u32,
+    width: u32,
+    gbuffer: &mut GBuffer,
+) {
+    gbuffer.clear();
+    for x in 0..width {
+        let ray = rays.ray(x, y);
+        gbuffer.push(geometry.intersect(&ray).as_ref(), eye);
+    }
+    gbuffer.pad();
+}
+
+/// The scalar f64 renderer: [`shade_point`] at every pixel, rows in parallel. The reference
+/// that [`render_cpu`]'s kernel is tested against, and the baseline of its benchmark.
+#[must_use]
+pub fn render_cpu_scalar(scene: &Scene, width: u32, height: u32) -> CpuRender {
     let rays = CameraRays::new(&scene.camera, width, height);
     let geometry = SceneGeometry::new(scene);
     let table = LtcTable::ggx();

@@ -1,14 +1,22 @@
-//! Ray casting against the scene's analytic primitives (plane square, box, sphere).
+//! Ray casting against the scene: analytic primitives (plane square, box, sphere) and glTF
+//! triangle meshes.
 //!
-//! Each object is intersected in its local space: with `world = A local + t`, the ray maps to
-//! `o' = A^-1 (o - t)`, `d' = A^-1 d`, which keeps the ray parameter, so distances compare
+//! Each primitive is intersected in its local space: with `world = A local + t`, the ray maps
+//! to `o' = A^-1 (o - t)`, `d' = A^-1 d`, which keeps the ray parameter, so distances compare
 //! across objects. Normals map by the inverse transpose, `n = normalize(A^-T n')`. A linear scan
-//! over the objects is all these few closed-form primitives need; glTF meshes (which would want
-//! a BVH) are not supported yet.
+//! serves the few closed-form primitives; mesh triangles go into one world-space BVH
+//! (`obvhs`, traversed in f32, every triangle test exact in f64: see `mesh_bvh`), searched
+//! only up to the nearest primitive hit.
+
+mod mesh_bvh;
+mod primitives;
+mod triangle;
 
 use crate::camera_ray::Ray;
 use crate::{Scene, Shape};
 use glam::{DAffine3, DMat3, DVec3};
+use mesh_bvh::MeshBvh;
+use primitives::{hit_box, hit_plane, hit_sphere};
 
 /// Hits closer than this along a ray (in world units) are ignored.
 pub const T_MIN: f64 = 1e-9;
@@ -18,17 +26,19 @@ pub const T_MIN: f64 = 1e-9;
 pub struct Hit {
     /// Distance along the (unit) ray.
     pub t: f64,
-    /// World position.
+    /// World position, `ray.at(t)` (not offset).
     pub position: DVec3,
-    /// Unit shading normal, world space. The plane square is a thin two-sided surface: its normal
-    /// is flipped to face the ray. Boxes and spheres are solids and keep the outward normal (a
-    /// ray from inside sees their back faces, below the horizon).
+    /// Unit shading normal, world space. The plane square and meshes are thin two-sided
+    /// surfaces: their normal is flipped to face the ray (for meshes, the barycentric
+    /// interpolation of the vertex normals, flipped to the side of the geometric normal that
+    /// faces the ray). Boxes and spheres are solids and keep the outward normal (a ray from
+    /// inside sees their back faces, below the horizon).
     pub normal: DVec3,
     /// Index into [`Scene::materials`].
     pub material: usize,
 }
 
-/// One object, ready for intersection.
+/// One analytic primitive, ready for intersection.
 #[derive(Clone, Copy, Debug)]
 struct Prepared {
     shape: Shape,
@@ -42,16 +52,18 @@ struct Prepared {
 #[derive(Clone, Debug)]
 pub struct SceneGeometry {
     objects: Vec<Prepared>,
+    meshes: Option<MeshBvh>,
 }
 
 impl SceneGeometry {
     /// Prepares every object of `scene` (transforms are invertible: the scene rejects zero
-    /// scales).
+    /// scales) and builds the BVH over the mesh triangles in world space.
     #[must_use]
     pub fn new(scene: &Scene) -> Self {
         let objects = scene
             .objects
             .iter()
+            .filter(|o| !matches!(o.shape, Shape::Mesh(_)))
             .map(|o| {
                 let m = o.transform.matrix();
                 Prepared {
@@ -62,7 +74,7 @@ impl SceneGeometry {
                 }
             })
             .collect();
-        Self { objects }
+        Self { objects, meshes: MeshBvh::new(scene) }
     }
 
     /// The nearest hit along `ray` with `t > T_MIN`, if any.
@@ -76,12 +88,17 @@ impl SceneGeometry {
                 Shape::Plane => hit_plane(origin, dir),
                 Shape::Box => hit_box(origin, dir),
                 Shape::Sphere => hit_sphere(origin, dir),
+                Shape::Mesh(_) => None,
             };
             if let Some((t, local_normal)) = hit
                 && best.is_none_or(|(best_t, ..)| t < best_t)
             {
                 best = Some((t, local_normal, object));
             }
+        }
+        let t_max = best.map_or(f64::INFINITY, |(t, ..)| t);
+        if let Some((t, normal, material)) = self.meshes.as_ref().and_then(|m| m.intersect(ray, t_max)) {
+            return Some(Hit { t, position: ray.at(t), normal, material });
         }
         best.map(|(t, local_normal, object)| {
             let mut normal = (object.normal_to_world * local_normal).normalize();
@@ -91,52 +108,4 @@ impl SceneGeometry {
             Hit { t, position: ray.at(t), normal, material: object.material }
         })
     }
-}
-
-/// The square `|x|, |z| <= 1`, `y = 0`: `t = -o.y / d.y`; local normal +y.
-fn hit_plane(o: DVec3, d: DVec3) -> Option<(f64, DVec3)> {
-    let t = -o.y / d.y;
-    if t <= T_MIN || !t.is_finite() {
-        return None;
-    }
-    let p = o + d * t;
-    (p.x.abs() <= 1.0 && p.z.abs() <= 1.0).then_some((t, DVec3::Y))
-}
-
-/// The cube `[-1, 1]^3` by slabs: `t` enters at the largest of the per-axis entries and leaves at
-/// the smallest exit; from inside, the exit is the hit. The local normal is the axis of the hit
-/// point's largest coordinate, with its sign.
-fn hit_box(o: DVec3, d: DVec3) -> Option<(f64, DVec3)> {
-    let inv = d.recip();
-    let (a, b) = ((DVec3::NEG_ONE - o) * inv, (DVec3::ONE - o) * inv);
-    // NaN (0 * inf, a ray in a face's plane) is dropped by max/min: treated as no constraint.
-    let t_near = a.min(b).max_element();
-    let t_far = a.max(b).min_element();
-    if t_near > t_far || t_far <= T_MIN || t_near.is_nan() {
-        return None;
-    }
-    let t = if t_near > T_MIN { t_near } else { t_far };
-    let p = o + d * t;
-    let q = p.abs();
-    let normal = if q.x >= q.y && q.x >= q.z {
-        DVec3::new(p.x.signum(), 0.0, 0.0)
-    } else if q.y >= q.z {
-        DVec3::new(0.0, p.y.signum(), 0.0)
-    } else {
-        DVec3::new(0.0, 0.0, p.z.signum())
-    };
-    Some((t, normal))
-}
-
-/// The unit sphere: roots of `|o + t d|^2 = 1`, i.e. `t = (-b -+ sqrt(b^2 - a c)) / a` with
-/// `a = d.d`, `b = o.d`, `c = o.o - 1`; the local normal is the hit point.
-fn hit_sphere(o: DVec3, d: DVec3) -> Option<(f64, DVec3)> {
-    let (a, b, c) = (d.dot(d), o.dot(d), o.dot(o) - 1.0);
-    let disc = b * b - a * c;
-    if disc < 0.0 || disc.is_nan() {
-        return None;
-    }
-    let root = disc.sqrt();
-    let t = [(-b - root) / a, (-b + root) / a].into_iter().find(|&t| t > T_MIN)?;
-    Some((t, o + d * t))
 }

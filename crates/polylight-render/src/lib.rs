@@ -2,8 +2,9 @@
 //!
 //! - Scenes ([`scene`]): the scene files of polylight's renderers, described below.
 //! - The CPU renderer ([`render_cpu`], [`cpu`]): pinhole primary rays ([`camera_ray`]) cast
-//!   against the analytic primitives ([`intersect`]), every light shaded at the hit point by
-//!   LTC (specular + diffuse, no shadows), rows in parallel; output linear HDR ([`HdrImage`]).
+//!   against the analytic primitives and glTF meshes ([`intersect`], a BVH for the meshes),
+//!   every light shaded at the hit point by LTC (specular + diffuse, no shadows), rows in
+//!   parallel; output linear HDR ([`HdrImage`]).
 //! - Image files ([`image_out`]): EXR (linear f32) or PNG (exposure, ACES fitted tonemap,
 //!   sRGB), by extension.
 //!
@@ -29,8 +30,28 @@
 //!   about the fixed x, then y, then z axes: `R = Rz Ry Rx`; default 0), `scale` (per axis,
 //!   non-zero, default 1); `world = translation + R (scale * local)`. The primitives are the
 //!   square `|x|, |z| <= 1` at `y = 0` with normal +y, the cube `[-1, 1]^3` and the unit
-//!   sphere, so `scale` gives half-extents or radii. `shape = "gltf"` (meshes from glTF files,
-//!   with `path`) is **not yet supported** and gives an error naming `object[i].shape`.
+//!   sphere, so `scale` gives half-extents or radii.
+//! - `[[object]] shape = "gltf"`: the triangle meshes of a glTF 2.0 file, `path = "file.gltf"`
+//!   (embedded or external buffers) or `.glb`, relative to the scene file ([`Scene::load`]; the
+//!   current directory for [`Scene::parse`], a given one for [`Scene::parse_in`]). Every mesh
+//!   of the file's default scene (else scene 0) is read with its node transforms applied; the
+//!   object's transform keys apply on top. Only triangle primitives (mode 4) with float
+//!   `POSITION`s are accepted; `NORMAL`s are used when present, else generated (area-weighted
+//!   face normals per vertex). Meshes are two-sided surfaces. Each primitive becomes one entry
+//!   of [`Scene::objects`] ([`Shape::Mesh`] indexing [`Scene::meshes`]) with, by default, its
+//!   glTF material's `baseColorFactor` (rgb), `roughnessFactor` and `metallicFactor` added to
+//!   the materials as `"path#material name"` (glTF's default material for primitives without
+//!   one: `path#default`); `material = "name"` instead gives every primitive that scene
+//!   material. **Textures are ignored** (as are vertex colours, skins, morph targets and
+//!   animations). `emissive_lights = true` turns the triangles of every glTF material with
+//!   a non-zero `emissiveFactor` (also under a `material` override) into one-sided lights,
+//!   listed after the `[[light]]`s: radiance `color * intensity` = `emissiveFactor *
+//!   emissiveStrength` (`KHR_materials_emissive_strength`, default 1),
+//!   emitting from the counter-clockwise front (glTF's convention, kept under mirroring
+//!   transforms); coplanar triangles sharing edges merge into one polygon where the union is
+//!   a simple polygon of at most 16 corners, else each triangle is its own light. Sparse
+//!   accessors are not supported. Errors name the `path` key, e.g. `scenes/x.toml:7:
+//!   object[2].path: cannot read glTF `foo.gltf`: ...`.
 //! - `[[light]]`: either `vertices = [[x, y, z], ...]` (world space, 3 to 16, planar and
 //!   simple, convex or not) or `shape = "rectangle" | "triangle" | "polygon"` (with
 //!   `sides = 3..16` for `polygon`) plus the object transform keys. Shapes lie in their local
@@ -74,18 +95,24 @@
 //! ```
 //!
 //! The built-in [`Scene::default_scene`] and the files in the repository's `scenes/` folder
-//! (grazing, tiny, huge and many lights) are examples; a test parses every one.
+//! (grazing, tiny, huge and many lights; glTF meshes and an emissive glTF panel in `mesh.toml`)
+//! are examples; a test parses every one.
 
 pub mod camera_ray;
 pub mod cpu;
 pub mod hdr_image;
 pub mod image_out;
 pub mod intersect;
+pub mod reference_render;
 pub mod scene;
+pub mod simd;
 
 pub use camera_ray::{CameraRays, Ray};
 pub use cpu::{CpuRender, render_cpu, shade_point};
 pub use hdr_image::HdrImage;
 pub use image_out::{ImageFormat, ImageOutError, write_image};
 pub use intersect::{Hit, SceneGeometry};
-pub use scene::{Camera, Light, LightShape, Material, Object, Scene, SceneError, Shape, Transform};
+pub use reference_render::{
+    ReferenceRender, ReferenceRenderError, ReferenceRenderer, ReferenceSettings, render_reference, write_reference_exr,
+};
+pub use scene::{Camera, Light, LightShape, Material, Object, Scene, SceneError, Shape, Transform, TriangleMesh};

@@ -1,9 +1,14 @@
 //! Scenes: loading and validating the TOML scene format (described in the [crate docs](crate)).
 
 mod camera;
+mod emissive;
 mod error;
+mod gltf_accessor;
+mod gltf_import;
+mod gltf_object;
 mod light;
 mod material;
+mod mesh;
 mod object;
 mod raw;
 mod source;
@@ -13,6 +18,7 @@ pub use camera::Camera;
 pub use error::SceneError;
 pub use light::{Light, LightShape};
 pub use material::Material;
+pub use mesh::TriangleMesh;
 pub use object::{Object, Shape};
 pub use transform::Transform;
 
@@ -29,26 +35,35 @@ pub const DEFAULT_SCENE_TOML: &str = include_str!("../../../scenes/default.toml"
 pub struct Scene {
     /// The camera.
     pub camera: Camera,
-    /// Materials, in file order.
+    /// Materials, in file order, then those generated from glTF materials (named
+    /// `path#material name`, see the [crate docs](crate)).
     pub materials: Vec<Material>,
-    /// Objects, in file order.
+    /// Objects, in file order; a glTF object gives one entry per triangle primitive.
     pub objects: Vec<Object>,
-    /// Lights, in file order.
+    /// Lights, in file order, then the lights of emissive glTF surfaces in object order.
     pub lights: Vec<Light>,
+    /// Triangle meshes that [`Shape::Mesh`] objects index, in local space.
+    pub meshes: Vec<TriangleMesh>,
 }
 
 impl Scene {
     /// Reads and validates the scene file at `path`; errors name the path (as given), the line
-    /// and the field.
+    /// and the field. glTF `path`s resolve relative to the scene file's folder.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SceneError> {
         let path = path.as_ref();
         let text =
             std::fs::read_to_string(path).map_err(|source| SceneError::Read { path: path.to_owned(), source })?;
-        Self::parse(&text, &path.display().to_string())
+        Self::parse_in(&text, &path.display().to_string(), path.parent().unwrap_or(Path::new("")))
     }
 
-    /// Parses and validates scene text; `name` is the file name used in errors.
+    /// Parses and validates scene text; `name` is the file name used in errors. glTF `path`s
+    /// resolve relative to the current directory (use [`Scene::parse_in`] to give a folder).
     pub fn parse(text: &str, name: &str) -> Result<Self, SceneError> {
+        Self::parse_in(text, name, Path::new(""))
+    }
+
+    /// [`Scene::parse`] with glTF `path`s resolved relative to `base_dir`.
+    pub fn parse_in(text: &str, name: &str, base_dir: &Path) -> Result<Self, SceneError> {
         let src = Source { name, text };
         let raw: raw::RawScene = toml::from_str(text).map_err(|e| src.toml_error(&e))?;
         let camera = Camera::parse(&src, &raw.camera)?;
@@ -57,7 +72,7 @@ impl Scene {
         for (i, m) in raw.material.iter().enumerate() {
             let at = format!("material[{i}]");
             let material = Material::parse(&src, m.get_ref(), &at)?;
-            if by_name.insert(m.get_ref().name.get_ref().as_str(), i).is_some() {
+            if by_name.insert(m.get_ref().name.get_ref().clone(), i).is_some() {
                 let name = &m.get_ref().name;
                 return Err(src.error(
                     name.span(),
@@ -67,19 +82,35 @@ impl Scene {
             }
             materials.push(material);
         }
-        let objects = raw
-            .object
-            .iter()
-            .enumerate()
-            .map(|(i, o)| Object::parse(&src, o.get_ref(), &format!("object[{i}]"), &by_name))
-            .collect::<Result<_, _>>()?;
-        let lights = raw
+        let mut objects = Vec::with_capacity(raw.object.len());
+        let (mut meshes, mut emissive, mut generated) = (Vec::new(), Vec::new(), HashMap::new());
+        for (i, o) in raw.object.iter().enumerate() {
+            let at = format!("object[{i}]");
+            let raw_object = o.get_ref();
+            match Object::builtin_shape(*raw_object.shape.get_ref()) {
+                Some(shape) => {
+                    objects.push(Object::parse_primitive(&src, raw_object, shape, &at, o.span(), &by_name)?);
+                }
+                None => {
+                    let parts = gltf_object::SceneParts {
+                        materials: &mut materials,
+                        by_name: &mut by_name,
+                        generated: &mut generated,
+                        meshes: &mut meshes,
+                        lights: &mut emissive,
+                    };
+                    objects.extend(gltf_object::parse_gltf_object(&src, raw_object, &at, o.span(), base_dir, parts)?);
+                }
+            }
+        }
+        let mut lights = raw
             .light
             .iter()
             .enumerate()
             .map(|(i, l)| Light::parse(&src, l.get_ref(), &format!("light[{i}]"), l.span()))
-            .collect::<Result<_, _>>()?;
-        Ok(Self { camera, materials, objects, lights })
+            .collect::<Result<Vec<_>, _>>()?;
+        lights.extend(emissive);
+        Ok(Self { camera, materials, objects, lights, meshes })
     }
 
     /// The built-in default scene ([`DEFAULT_SCENE_TOML`]): a glossy floor, three spheres of

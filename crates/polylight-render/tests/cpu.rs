@@ -219,3 +219,295 @@ fn tonemap_and_oetf_are_the_stated_curves() {
     assert!((srgb_oetf(0.002) - 0.02584).abs() < 1e-12);
     assert!((srgb_oetf(0.18) - 0.461_356).abs() < 1e-6);
 }
+
+// ---------------------------------------------------------------------------------------------
+// The f32 SIMD kernel (what `render_cpu` uses) against the scalar f64 `shade_point`.
+
+mod kernel {
+    use glam::DVec3;
+    use polylight::{LtcTable, Polygon, ShadingFrame, SpecularLobe};
+    use polylight_render::cpu::render_cpu_scalar;
+    use polylight_render::simd::{GBuffer, KernelLight, MaterialTables, shade_gbuffer};
+    use polylight_render::{CameraRays, Hit, Scene, SceneGeometry, render_cpu, shade_point};
+
+    /// SplitMix64: a seeded, dependency-free source of test configurations.
+    struct Rng(u64);
+
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn range(&mut self, a: f64, b: f64) -> f64 {
+            a + (b - a) * self.next()
+        }
+        fn unit(&mut self) -> DVec3 {
+            loop {
+                let v = DVec3::new(self.range(-1.0, 1.0), self.range(-1.0, 1.0), self.range(-1.0, 1.0));
+                if v.length_squared() > 1e-4 && v.length_squared() <= 1.0 {
+                    return v.normalize();
+                }
+            }
+        }
+    }
+
+    /// The kernel's radiance at `hits` (seen from `eye`), one G-buffer lane each.
+    fn kernel(scene: &Scene, hits: &[Option<Hit>], eye: DVec3) -> (Vec<DVec3>, usize) {
+        let tables = MaterialTables::new(LtcTable::ggx(), &scene.materials);
+        let lights: Vec<_> = scene.lights.iter().map(|l| KernelLight::new(l, eye)).collect();
+        let mut gbuffer = GBuffer::with_capacity(hits.len());
+        for hit in hits {
+            gbuffer.push(hit.as_ref(), eye);
+        }
+        gbuffer.pad();
+        let mut out = vec![[f32::NAN; 3]; hits.len()];
+        let non_finite = shade_gbuffer(&gbuffer, &tables, &lights, &mut out);
+        (out.iter().map(|c| DVec3::from_array(c.map(f64::from))).collect(), non_finite)
+    }
+
+    /// How far the kernel may be from `shade_point` at `hit`, per channel: a bound built from
+    /// where f32 and the fast edge integral lose accuracy (eps = f32::EPSILON):
+    /// - each vertex direction seen from the point carries a few roundings of its eye-relative
+    ///   coordinates (G-buffer position, light vertex, difference, rotation): 8 eps relative
+    ///   to `|p| + |L|`, i.e. `8 eps (|p| + |L|) / |L - p|` radians. Near the light's plane
+    ///   (height `h`) the edges' great circles through nearly opposite vertices turn by that
+    ///   over `h / |L - p|`, so the divisor is `min(h, |L - p|)`;
+    /// - `M^-1` amplifies direction errors by its condition number `kappa`;
+    /// - moving every vertex of a spherical polygon by `delta` changes its cosine-weighted
+    ///   solid angle / pi by at most `delta` per edge (each edge's integral is theta/(2 pi) of
+    ///   a unit vector pair, Lipschitz with constant <= 1 in each endpoint); a 16-gon clipped
+    ///   twice has at most `2 n + 4` edges;
+    /// - the fast edge integral is within 1.5e-6 relative of the exact one per edge (the core's
+    ///   `fast_edge_integral_error_over_all_angles`), and an edge's integral is at most 1/2;
+    /// - the table row coordinate `sqrt(1 - cos)` turns `cos`'s 2 eps rounding into
+    ///   `eps / sqrt(1 - cos)`; a 64-row table's entries change by at most their range per row,
+    ///   i.e. `63 * range` per unit coordinate, relative to `M^-1` that is within `kappa`, and
+    ///   the integral follows the matrix's relative change times 2 (both endpoints).
+    fn tolerance(scene: &Scene, hit: &Hit, eye: DVec3) -> DVec3 {
+        let eps = f64::from(f32::EPSILON);
+        let Ok(frame) = ShadingFrame::new(hit.normal, eye - hit.position) else { return DVec3::ZERO };
+        let material = &scene.materials[hit.material];
+        let (lobe, entry) = SpecularLobe::unit(LtcTable::ggx(), material.alpha(), frame.local_view());
+        let svd = |m: glam::DMat3| {
+            // Singular values of the 2x2 block in the xz-plane (the middle one is 1).
+            let (a, b, c, d) = (m.x_axis.x, m.z_axis.x, m.x_axis.z, m.z_axis.z);
+            let (s, q) = (a * a + b * b + c * c + d * d, (a * d - b * c).abs());
+            let root = (s * s - 4.0 * q * q).max(0.0).sqrt();
+            let (big, small) = (((s + root) / 2.0).sqrt(), ((s - root) / 2.0).max(0.0).sqrt());
+            big.max(1.0) / small.min(1.0)
+        };
+        let kappa = svd(lobe.m_inv);
+        let table_term = 2.0 * kappa * 63.0 * eps / (1.0 - frame.cos_theta()).max(eps).sqrt();
+        let albedo = material.f0() * f64::from(entry.norm) + (DVec3::ONE - material.f0()) * f64::from(entry.fresnel);
+        let p = hit.position - eye;
+        let mut tol = DVec3::ZERO;
+        for light in &scene.lights {
+            let h = (hit.position - light.vertices[0]).dot(light.normal()).abs();
+            let reach = light.vertices.iter().map(|v| (*v - eye).length()).fold(0.0, f64::max) + p.length();
+            let nearest = light.vertices.iter().map(|v| v.distance(hit.position)).fold(f64::INFINITY, f64::min);
+            let delta = 8.0 * eps * reach / h.min(nearest);
+            let edges = (2 * light.vertices.len() + 4) as f64;
+            let diffuse = edges * (delta + 0.75e-6);
+            let specular = edges * (kappa * delta + 0.75e-6) + table_term;
+            tol += light.radiance() * (material.diffuse_color() * diffuse + albedo * specular);
+        }
+        tol
+    }
+
+    /// Replaces the default scene's materials and lights.
+    fn scene_with(material: (f64, f64, DVec3), lights: Vec<(Vec<DVec3>, bool)>) -> Scene {
+        let mut scene = Scene::default_scene();
+        let mut m = scene.materials[0].clone();
+        (m.roughness, m.metallic, m.base_color) = material;
+        scene.materials = vec![m];
+        let template = scene.lights[0].clone();
+        scene.lights = lights
+            .into_iter()
+            .map(|(vertices, two_sided)| {
+                let mut light = template.clone();
+                light.polygon = Polygon::new(&vertices).unwrap();
+                light.vertices = vertices;
+                light.two_sided = two_sided;
+                light.color = DVec3::ONE;
+                light.intensity = 1.0;
+                light
+            })
+            .collect();
+        scene
+    }
+
+    /// 4000 seeded shading points, each with its own light (3 to 16 vertices, regular or
+    /// star-shaped hence non-convex, anywhere within 4 m and any orientation: above, straddling
+    /// and below the horizon, seen from the front or the back, one- or two-sided), material
+    /// (roughness 0..1, metallic, colour) and view (up to 0.01 degrees from grazing).
+    #[test]
+    fn kernel_matches_shade_point_on_random_configurations() {
+        let mut rng = Rng(7);
+        let eye = DVec3::new(0.3, 1.7, 5.0);
+        let (mut straddling, mut below, mut lit, mut non_convex, mut worst) = (0, 0, 0, 0, 0.0f64);
+        for i in 0..4000 {
+            let roughness = match i % 10 {
+                0 => 0.0,
+                1 => 1.0,
+                _ => rng.next(),
+            };
+            let material = (roughness, rng.next(), DVec3::new(rng.next(), rng.next(), rng.next()));
+            let p = rng.unit() * rng.range(0.5, 5.0);
+            let v = -p.normalize();
+            let (u1, u2) = v.any_orthonormal_pair();
+            let phi = rng.range(0.0, std::f64::consts::TAU);
+            let theta = if i % 7 == 0 { rng.range(1.55, 1.5706) } else { rng.range(0.0, 1.5706) };
+            let n = v * theta.cos() + (u1 * phi.cos() + u2 * phi.sin()) * theta.sin();
+            let count = 3 + i % 14;
+            let star = count >= 6 && i % 2 == 0;
+            let centre = p + rng.unit() * rng.range(0.3, 4.0);
+            let (a1, a2) = rng.unit().any_orthonormal_pair();
+            let size = rng.range(0.1, 2.0);
+            let vertices: Vec<DVec3> = (0..count)
+                .map(|k| {
+                    let angle = std::f64::consts::TAU * k as f64 / count as f64;
+                    let r = if star && k % 2 == 1 { 0.4 * size } else { size };
+                    eye + centre + (a1 * angle.cos() + a2 * angle.sin()) * r
+                })
+                .collect();
+            let heights: Vec<f64> = vertices.iter().map(|w| (*w - eye - p).dot(n)).collect();
+            straddling += usize::from(heights.iter().any(|h| *h > 0.0) && heights.iter().any(|h| *h < 0.0));
+            below += usize::from(heights.iter().all(|h| *h < 0.0));
+            non_convex += usize::from(star);
+            let scene = scene_with(material, vec![(vertices, i % 3 == 0)]);
+            let hit = Hit { t: p.length(), position: eye + p, normal: n, material: 0 };
+            let want = shade_point(&scene, LtcTable::ggx(), &hit, eye);
+            let (got, non_finite) = kernel(&scene, &[Some(hit)], eye);
+            assert_eq!(non_finite, 0);
+            let tol = tolerance(&scene, &hit, eye) + want.abs() * 1e-6;
+            let err = (got[0] - want).abs();
+            assert!(err.cmple(tol).all(), "config {i}: kernel {} vs shade_point {want}, tolerance {tol}", got[0]);
+            worst = worst.max((err / tol.max(DVec3::splat(1e-30))).max_element());
+            lit += usize::from(want.max_element() > 1e-3);
+        }
+        println!("worst error / tolerance {worst:.3e}; {straddling} straddling, {below} below, {lit} lit");
+        assert!(straddling > 500 && below > 200 && lit > 1500 && non_convex > 1000, "{straddling} {below} {lit}");
+    }
+
+    /// The per-material table equals `LtcTable::lookup` bit for bit, in every lane, including
+    /// out-of-range and NaN inputs.
+    #[test]
+    fn table_lookup_is_bit_exact() {
+        let mut rng = Rng(3);
+        let mut scene = Scene::default_scene();
+        let template = scene.materials[0].clone();
+        scene.materials = (0..16)
+            .map(|k| {
+                let mut m = template.clone();
+                m.roughness = if k == 0 {
+                    0.0
+                } else if k == 1 {
+                    1.0
+                } else {
+                    rng.next()
+                };
+                m
+            })
+            .collect();
+        let table = LtcTable::ggx();
+        let tables = MaterialTables::new(table, &scene.materials);
+        for round in 0..500 {
+            let material: [u32; 8] = std::array::from_fn(|l| ((round * 8 + l) % 16) as u32);
+            let cos: [f32; 8] = std::array::from_fn(|l| match (round + l) % 13 {
+                0 => 1.0,
+                1 => 0.0,
+                2 => -0.5,
+                3 => 1.5,
+                4 => f32::NAN,
+                _ => rng.next() as f32,
+            });
+            let lanes = tables.lookup(material, wide::f32x8::new(cos));
+            for l in 0..8 {
+                let m = &scene.materials[material[l] as usize];
+                let roughness = polylight::brdf::Ggx::new(m.alpha()).alpha().sqrt() as f32;
+                let want = table.lookup(roughness, cos[l]);
+                let got = [
+                    lanes.m_inv.map(|c| c.to_array()[l]).to_vec(),
+                    vec![lanes.norm.to_array()[l], lanes.fresnel.to_array()[l]],
+                ]
+                .concat();
+                let want = [want.m_inv.to_vec(), vec![want.norm, want.fresnel]].concat();
+                assert_eq!(got, want, "material {} cos {}", material[l], cos[l]);
+            }
+        }
+    }
+
+    /// `render_cpu` (the kernel) against `render_cpu_scalar` (`shade_point` per pixel) on the
+    /// default scene: every pixel within its tolerance, misses identical.
+    #[test]
+    fn default_scene_matches_the_scalar_renderer() {
+        let scene = Scene::default_scene();
+        let (w, h) = (160, 90);
+        let (fast, slow) = (render_cpu(&scene, w, h), render_cpu_scalar(&scene, w, h));
+        assert_eq!((fast.non_finite_pixels, slow.non_finite_pixels), (0, 0));
+        let rays = CameraRays::new(&scene.camera, w, h);
+        let geometry = SceneGeometry::new(&scene);
+        let mut lit = 0;
+        for y in 0..h {
+            for x in 0..w {
+                let (got, want) = (fast.image.pixel(x, y), slow.image.pixel(x, y));
+                let (got, want) = (DVec3::from_array(got.map(f64::from)), DVec3::from_array(want.map(f64::from)));
+                let ray = rays.ray(x, y);
+                let tol = match geometry.intersect(&ray) {
+                    Some(hit) => tolerance(&scene, &hit, ray.origin) + want.abs() * 1e-6,
+                    None => DVec3::ZERO,
+                };
+                assert!((got - want).abs().cmple(tol).all(), "pixel ({x}, {y}): {got} vs {want}, tolerance {tol}");
+                lit += usize::from(want.max_element() > 0.01);
+            }
+        }
+        assert!(lit > (w * h / 2) as usize, "{lit} lit pixels");
+    }
+
+    /// Degenerate lanes give finite, non-negative radiance and no non-finite count: views at
+    /// and just above the horizon, points on a light's plane and on its vertex and edge, and a
+    /// light edge-on; a view below the horizon and a miss are black.
+    #[test]
+    fn degenerate_points_are_finite() {
+        let quad = vec![
+            DVec3::new(-1.0, 1.0, -1.0),
+            DVec3::new(1.0, 1.0, -1.0),
+            DVec3::new(1.0, 1.0, 1.0),
+            DVec3::new(-1.0, 1.0, 1.0),
+        ];
+        let down: Vec<DVec3> = quad.iter().rev().copied().collect();
+        let scene = scene_with((0.3, 0.0, DVec3::splat(0.5)), vec![(quad.clone(), true), (down, false)]);
+        let eye = DVec3::new(0.0, 3.0, 4.0);
+        let at = |position: DVec3, normal: DVec3| Some(Hit { t: 1.0, position, normal, material: 0 });
+        let floor = DVec3::ZERO;
+        let view = (eye - floor).normalize();
+        let grazing = view.cross(DVec3::X).normalize();
+        let hits = [
+            at(floor, grazing),                             // view exactly at the horizon
+            at(floor, (grazing + view * 1e-7).normalize()), // just above it
+            at(floor, -DVec3::Y),                           // view below the horizon
+            at(DVec3::new(0.2, 1.0, 0.3), DVec3::Y),        // on both lights' plane
+            at(DVec3::new(1.0, 1.0, 1.0), (eye - DVec3::new(1.0, 1.0, 1.0)).normalize()), // on a vertex
+            at(DVec3::new(0.0, 1.0, 1.0), DVec3::Z),        // on an edge
+            at(DVec3::new(3.0, 1.0, 0.0), DVec3::X),        // the lights edge-on
+            None,
+            at(DVec3::new(0.0, 1.0 - 1e-6, 0.0), DVec3::Y), // just under the two-sided light
+        ];
+        let (got, non_finite) = kernel(&scene, &hits, eye);
+        assert_eq!(non_finite, 0);
+        for (i, c) in got.iter().enumerate() {
+            assert!(c.is_finite() && c.min_element() >= 0.0, "hit {i}: {c}");
+        }
+        assert_eq!(got[0], DVec3::ZERO, "a view at the horizon is black");
+        assert_eq!(got[2], DVec3::ZERO, "a view below the horizon is black");
+        assert_eq!(got[7], DVec3::ZERO, "a miss is black");
+        // Just under a two-sided emitter the diffuse form factor is nearly 1 (the quad fills
+        // most of the hemisphere), as in the scalar path.
+        let want = shade_point(&scene, LtcTable::ggx(), &hits[8].unwrap(), eye);
+        let tol = tolerance(&scene, &hits[8].unwrap(), eye);
+        assert!((got[8] - want).abs().cmple(tol).all() && want.min_element() > 0.1, "{} vs {want}", got[8]);
+    }
+}

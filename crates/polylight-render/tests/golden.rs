@@ -77,7 +77,7 @@ fn compare(ours: &HdrImage, golden: &HdrImage) -> (usize, f32) {
         for (&x, &y) in a.iter().zip(b) {
             let scale = x.abs().max(y.abs());
             let diff = (x - y).abs();
-            outside |= !(diff <= RELATIVE_TOLERANCE * scale + ABSOLUTE_TOLERANCE);
+            outside |= diff.is_nan() || diff > RELATIVE_TOLERANCE * scale + ABSOLUTE_TOLERANCE;
             if scale > 1e-4 {
                 worst = worst.max(diff / scale);
             }

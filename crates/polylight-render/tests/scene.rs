@@ -233,9 +233,9 @@ fn invalid_lights_are_rejected() {
 }
 
 #[test]
-fn gltf_objects_are_not_yet_supported() {
-    let text = BASE.replace("shape = \"plane\"", "shape = \"gltf\"\npath = \"a.glb\"");
-    expect_error(&text, "gltf", "object[0].shape", "not yet supported");
+fn missing_gltf_file_names_the_path_key() {
+    let text = BASE.replace("shape = \"plane\"", "shape = \"gltf\"\npath = \"no-such-file.glb\"");
+    expect_error(&text, "path =", "object[0].path", "cannot read glTF `no-such-file.glb`");
 }
 
 #[test]

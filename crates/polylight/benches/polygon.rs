@@ -1,6 +1,7 @@
 //! Polygon integrations per second: the diffuse form factor and the LTC specular integral for
 //! an unclipped quad, a quad straddling the horizon and an unclipped 8-gon, plus the edge
-//! integral (exact vs fast) per edge.
+//! integral (exact vs fast) per edge; the specular integral also with the sphere approximation
+//! in place of horizon clipping.
 //!
 //! Each iteration integrates a batch of [`BATCH`] shading points, each with its own jittered
 //! light and (for the specular lobe) its own view and roughness, so nothing is constant-folded.
@@ -8,7 +9,7 @@
 use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main, measurement::WallTime};
 use glam::DVec3;
 use polylight::polygon::{self, Contour, clip_to_upper_hemisphere, edge_integral_exact, edge_integral_fast};
-use polylight::{LtcTable, Polygon, Sides, SpecularLobe};
+use polylight::{Horizon, LtcTable, Polygon, Sides, SpecularLobe};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use std::hint::black_box;
@@ -123,6 +124,17 @@ fn bench_specular(c: &mut Criterion) {
                 let mut sum = 0.0;
                 for (lobe, light) in points {
                     sum += lobe.integrate(light, Sides::One);
+                }
+                black_box(sum)
+            });
+        });
+        // The same with the sphere approximation in place of both clips.
+        group.bench_function(format!("{name}_sphere_approximation"), |b| {
+            b.iter(|| {
+                let points = black_box(&points);
+                let mut sum = 0.0;
+                for (lobe, light) in points {
+                    sum += lobe.integrate_with(light, Sides::One, Horizon::SphereApproximation);
                 }
                 black_box(sum)
             });

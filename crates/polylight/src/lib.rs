@@ -31,6 +31,7 @@
 pub mod brdf;
 pub mod fit;
 pub mod frame;
+pub mod horizon;
 pub mod ltc;
 pub mod polygon;
 pub mod shade;
@@ -39,5 +40,5 @@ pub mod table;
 pub use frame::{FrameError, ShadingFrame};
 pub use ltc::Ltc;
 pub use polygon::{Polygon, PolygonError, Sides};
-pub use shade::{Shading, SpecularLobe, shade};
+pub use shade::{Horizon, Shading, SpecularLobe, shade, shade_with};
 pub use table::{LtcTable, TableEntry};

@@ -261,6 +261,26 @@ pub fn form_factor(polygon: &Polygon, sides: Sides) -> f64 {
     transformed_form_factor(polygon, sides, DMat3::IDENTITY, false)
 }
 
+/// The vector form factor of the image of the light under `m_inv`, unclipped, oriented toward
+/// the light's emitting side as seen from the origin (so its `z` is the unclipped form factor of
+/// a light wholly above the horizon); `None` for a one-sided light seen from behind or a light
+/// whose plane contains the origin. The input of the sphere approximation
+/// ([`crate::horizon`]).
+#[must_use]
+pub fn vector_form_factor_of(polygon: &Polygon, sides: Sides, m_inv: DMat3) -> Option<DVec3> {
+    let side = polygon.scaled_origin_side();
+    if side == 0.0 || (sides == Sides::One && side < 0.0) {
+        return None;
+    }
+    let mut image = Contour::new();
+    for p in polygon.vertices() {
+        image.push(m_inv * *p);
+    }
+    // Seen from the origin, a light lit from its front is counter-clockwise: flip it.
+    let orientation = if side > 0.0 { -1.0 } else { 1.0 };
+    Some(orientation * vector_form_factor(image.points()))
+}
+
 /// `(1/pi) ∫ max(0, w.z) dw` over the image of the light under the linear map `m_inv`
 /// (which must have a positive determinant), the image clipped to the upper hemisphere: the
 /// LTC integral of Heitz et al. 2016, eq. 10.

@@ -1,9 +1,21 @@
 //! Shading one point by one polygonal light with the LTC tables.
 
 use crate::brdf::Ggx;
+use crate::horizon::transformed_sphere_form_factor;
 use crate::polygon::{Polygon, Sides, form_factor, transformed_form_factor};
 use crate::table::{LtcTable, TableEntry};
 use glam::{DMat3, DVec3};
+
+/// How shading treats the part of a light below the horizon.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Horizon {
+    /// Clip the light to the true horizon, transform, clip to the LTC's hemisphere: exact.
+    #[default]
+    Clip,
+    /// No clipping: the unclipped vector form factor through the horizon-clipped sphere
+    /// integral ([`crate::horizon`]); cheaper, approximate for lights crossing the horizon.
+    SphereApproximation,
+}
 
 /// Specular and diffuse response of a point to a light of unit radiance.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -50,6 +62,15 @@ impl SpecularLobe {
     pub fn integrate(&self, polygon: &Polygon, sides: Sides) -> f64 {
         self.albedo * transformed_form_factor(polygon, sides, self.m_inv, true)
     }
+
+    /// [`SpecularLobe::integrate`] with the horizon treatment chosen.
+    #[must_use]
+    pub fn integrate_with(&self, polygon: &Polygon, sides: Sides, horizon: Horizon) -> f64 {
+        match horizon {
+            Horizon::Clip => self.integrate(polygon, sides),
+            Horizon::SphereApproximation => self.albedo * transformed_sphere_form_factor(polygon, sides, self.m_inv),
+        }
+    }
 }
 
 /// Specular and diffuse shading of the origin (normal +z) by `polygon`, for GGX `alpha`,
@@ -58,4 +79,23 @@ impl SpecularLobe {
 pub fn shade(table: &LtcTable, alpha: f64, f0: f64, view: DVec3, polygon: &Polygon, sides: Sides) -> Shading {
     let lobe = SpecularLobe::new(table, alpha, f0, view);
     Shading { specular: lobe.integrate(polygon, sides), diffuse: form_factor(polygon, sides) }
+}
+
+/// [`shade`] with the horizon treatment chosen (the diffuse term too).
+#[must_use]
+pub fn shade_with(
+    table: &LtcTable,
+    alpha: f64,
+    f0: f64,
+    view: DVec3,
+    polygon: &Polygon,
+    sides: Sides,
+    horizon: Horizon,
+) -> Shading {
+    let lobe = SpecularLobe::new(table, alpha, f0, view);
+    let diffuse = match horizon {
+        Horizon::Clip => form_factor(polygon, sides),
+        Horizon::SphereApproximation => transformed_sphere_form_factor(polygon, sides, DMat3::IDENTITY),
+    };
+    Shading { specular: lobe.integrate_with(polygon, sides, horizon), diffuse }
 }

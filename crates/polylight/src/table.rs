@@ -10,6 +10,7 @@
 //! - `fresnel`: `∫ f cos (1 - V.H)^5 dL`, so that with Schlick's F,
 //!   `specular = LTC integral * (f0 norm + (1 - f0) fresnel)`.
 
+pub mod export;
 mod format;
 
 pub use format::{MAGIC, TableError, VERSION};

@@ -82,6 +82,25 @@ impl Light {
         self.polygon.normal()
     }
 
+    /// A light from world-space `vertices` (counter-clockwise seen from the emitting side),
+    /// validated like a `[[light]]` table: a valid polygon ([`Polygon::new`]), a finite colour
+    /// with no negative component, a finite intensity >= 0. Used for emissive glTF surfaces.
+    pub(crate) fn from_world(
+        vertices: Vec<DVec3>,
+        color: DVec3,
+        intensity: f64,
+        two_sided: bool,
+    ) -> Result<Self, String> {
+        if !color.is_finite() || color.min_element() < 0.0 {
+            return Err(format!("colour must be finite and >= 0, got {:?}", color.to_array()));
+        }
+        if !(intensity.is_finite() && intensity >= 0.0) {
+            return Err(format!("intensity must be finite and >= 0, got {intensity}"));
+        }
+        let polygon = Polygon::new(&vertices).map_err(|e| e.to_string())?;
+        Ok(Self { vertices, color, intensity, two_sided, polygon })
+    }
+
     pub(crate) fn parse(
         src: &Source<'_>,
         raw: &RawLight,

@@ -1,12 +1,14 @@
-//! [`Object`]: a built-in primitive with a transform and a material.
+//! [`Object`]: a built-in primitive or a glTF triangle mesh with a transform and a material.
 
 use super::raw::{RawObject, RawObjectShape};
 use super::source::Source;
 use super::{SceneError, Transform};
 use std::collections::HashMap;
+use std::ops::Range;
+use toml::Spanned;
 
-/// A built-in primitive, in its local space (then placed by the object's [`Transform`], so
-/// `scale` gives half-extents or radii).
+/// What an object is, in its local space (then placed by the object's [`Transform`], so
+/// `scale` gives half-extents or radii of the primitives).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Shape {
     /// The square `|x| <= 1, |z| <= 1` in the plane `y = 0`, normal +y.
@@ -15,9 +17,14 @@ pub enum Shape {
     Box,
     /// The unit sphere about the origin (an ellipsoid under non-uniform scale).
     Sphere,
+    /// A triangle mesh: index into [`crate::Scene::meshes`] (one per glTF primitive of a
+    /// `shape = "gltf"` object, node transforms already applied). A two-sided surface.
+    Mesh(usize),
 }
 
-/// `[[object]]`.
+/// One entry of [`crate::Scene::objects`]: an `[[object]]` with a built-in shape, or one
+/// triangle primitive of a `shape = "gltf"` object (which gives one entry per primitive, each
+/// with the object's transform and its own material).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Object {
     /// What it is.
@@ -28,42 +35,59 @@ pub struct Object {
     pub material: usize,
 }
 
+/// `material = "name"` resolved against the scene's materials.
+pub(crate) fn lookup_material(
+    src: &Source<'_>,
+    name: &Spanned<String>,
+    at: &str,
+    materials: &HashMap<String, usize>,
+) -> Result<usize, SceneError> {
+    materials.get(name.get_ref().as_str()).copied().ok_or_else(|| {
+        let mut known: Vec<_> = materials.keys().map(String::as_str).collect();
+        known.sort_unstable();
+        src.error(
+            name.span(),
+            format!("{at}.material"),
+            format!(
+                "unknown material `{}` (defined: {})",
+                name.get_ref(),
+                if known.is_empty() { "none".into() } else { known.join(", ") }
+            ),
+        )
+    })
+}
+
 impl Object {
-    pub(crate) fn parse(
+    /// The built-in shape `shape` names, `None` for `"gltf"` (read by [`super::gltf_object`]).
+    pub(crate) fn builtin_shape(shape: RawObjectShape) -> Option<Shape> {
+        match shape {
+            RawObjectShape::Plane => Some(Shape::Plane),
+            RawObjectShape::Box => Some(Shape::Box),
+            RawObjectShape::Sphere => Some(Shape::Sphere),
+            RawObjectShape::Gltf => None,
+        }
+    }
+
+    /// An object with the built-in `shape`.
+    pub(crate) fn parse_primitive(
         src: &Source<'_>,
         raw: &RawObject,
+        shape: Shape,
         at: &str,
-        materials: &HashMap<&str, usize>,
+        table: Range<usize>,
+        materials: &HashMap<String, usize>,
     ) -> Result<Self, SceneError> {
-        let shape = match *raw.shape.get_ref() {
-            RawObjectShape::Plane => Shape::Plane,
-            RawObjectShape::Box => Shape::Box,
-            RawObjectShape::Sphere => Shape::Sphere,
-            RawObjectShape::Gltf => {
-                return Err(src.error(
-                    raw.shape.span(),
-                    format!("{at}.shape"),
-                    "glTF meshes are not yet supported; use \"plane\", \"box\" or \"sphere\"",
-                ));
-            }
-        };
         if let Some(path) = &raw.path {
             return Err(src.error(path.span(), format!("{at}.path"), "only meaningful with shape = \"gltf\""));
         }
+        if let Some(e) = &raw.emissive_lights {
+            return Err(src.error(e.span(), format!("{at}.emissive_lights"), "only meaningful with shape = \"gltf\""));
+        }
         let transform = Transform::parse(src, raw.transform(), at)?;
-        let name = raw.material.get_ref();
-        let Some(&material) = materials.get(name.as_str()) else {
-            let mut known: Vec<_> = materials.keys().copied().collect();
-            known.sort_unstable();
-            return Err(src.error(
-                raw.material.span(),
-                format!("{at}.material"),
-                format!(
-                    "unknown material `{name}` (defined: {})",
-                    if known.is_empty() { "none".into() } else { known.join(", ") }
-                ),
-            ));
+        let Some(name) = &raw.material else {
+            return Err(src.error(table, format!("{at}.material"), "missing field `material`"));
         };
+        let material = lookup_material(src, name, at, materials)?;
         Ok(Self { shape, transform, material })
     }
 }

@@ -68,7 +68,8 @@ pub(crate) struct RawObject {
     pub translation: Opt<[f64; 3]>,
     pub rotation_deg: Opt<[f64; 3]>,
     pub scale: Opt<[f64; 3]>,
-    pub material: Spanned<String>,
+    pub material: Opt<String>,
+    pub emissive_lights: Opt<bool>,
 }
 
 impl RawObject {

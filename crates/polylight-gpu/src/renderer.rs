@@ -1,0 +1,345 @@
+//! [`GpuRenderer`]: the device, the two pipelines and the uploaded LTC table.
+
+use crate::error::GpuError;
+use crate::frame::{GpuFrame, GpuRender};
+use crate::gpu_types::Vertex;
+use crate::shaders::{SHADE_WGSL, VISIBILITY_WGSL};
+use crate::table::{TableFormat, table_bytes};
+use polylight::LtcTable;
+use polylight_render::{HdrImage, Scene};
+
+/// G-buffer normal + t, and the radiance target.
+pub(crate) const FLOAT_TARGET: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+/// G-buffer object index + 1.
+pub(crate) const OBJECT_TARGET: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
+/// Depth buffer of the visibility pass.
+pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// A headless wgpu renderer of polylight scenes (see the [crate docs](crate)).
+pub struct GpuRenderer {
+    pub(crate) device: wgpu::Device,
+    pub(crate) queue: wgpu::Queue,
+    info: wgpu::AdapterInfo,
+    table_format: TableFormat,
+    pub(crate) table_view: wgpu::TextureView,
+    pub(crate) sampler: wgpu::Sampler,
+    pub(crate) visibility_pipeline: wgpu::RenderPipeline,
+    pub(crate) shade_pipeline: wgpu::RenderPipeline,
+    pub(crate) visibility_layout: wgpu::BindGroupLayout,
+    pub(crate) shade_layout: wgpu::BindGroupLayout,
+    pub(crate) max_texture_side: u32,
+}
+
+impl GpuRenderer {
+    /// Opens the first adapter of the backends in `WGPU_BACKEND` (all backends when unset),
+    /// creates the device, compiles both pipelines and uploads the shipped GGX table.
+    ///
+    /// No adapter gives [`GpuError::NoAdapter`], whose message says that `--backend cpu` works.
+    pub fn new() -> Result<Self, GpuError> {
+        pollster::block_on(Self::new_async())
+    }
+
+    async fn new_async() -> Result<Self, GpuError> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::all());
+        // No validation layers unless asked for (WGPU_VALIDATION / WGPU_DEBUG): they are rarely
+        // installed and only add noise.
+        desc.flags = wgpu::InstanceFlags::empty().with_env();
+        let instance = wgpu::Instance::new(desc);
+        let adapter = instance
+            .request_adapter(&wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::HighPerformance,
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
+        let info = adapter.get_info();
+        for (format, what) in [(FLOAT_TARGET, "Rgba32Float"), (OBJECT_TARGET, "R32Uint")] {
+            if !adapter
+                .get_texture_format_features(format)
+                .allowed_usages
+                .contains(wgpu::TextureUsages::RENDER_ATTACHMENT)
+            {
+                return Err(GpuError::Unsupported {
+                    adapter: info.name.clone(),
+                    reason: format!("cannot render to {what} textures"),
+                });
+            }
+        }
+        let table_format = TableFormat::for_features(adapter.features());
+        let required_features = if table_format == TableFormat::Rgba32Float {
+            wgpu::Features::FLOAT32_FILTERABLE
+        } else {
+            wgpu::Features::empty()
+        };
+        let limits = adapter.limits();
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("polylight"),
+                required_features,
+                required_limits: limits.clone(),
+                ..Default::default()
+            })
+            .await
+            .map_err(|source| GpuError::RequestDevice { adapter: info.name.clone(), source })?;
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let (table_view, sampler) = upload_table(&device, &queue, LtcTable::ggx(), table_format);
+        let (visibility_layout, visibility_pipeline) = visibility_pipeline(&device);
+        let (shade_layout, shade_pipeline) = shade_pipeline(&device);
+        if let Some(e) = scope.pop().await {
+            return Err(GpuError::Wgpu { context: "creating the pipelines", message: e.to_string() });
+        }
+        Ok(Self {
+            device,
+            queue,
+            info,
+            table_format,
+            table_view,
+            sampler,
+            visibility_pipeline,
+            shade_pipeline,
+            visibility_layout,
+            shade_layout,
+            max_texture_side: limits.max_texture_dimension_2d,
+        })
+    }
+
+    /// The adapter's name, e.g. `llvmpipe (LLVM 19.1.7, 256 bits)`.
+    #[must_use]
+    pub fn adapter_name(&self) -> &str {
+        &self.info.name
+    }
+
+    /// The adapter's backend (Vulkan, Metal, Dx12, Gl).
+    #[must_use]
+    pub fn backend(&self) -> wgpu::Backend {
+        self.info.backend
+    }
+
+    /// Everything wgpu says about the adapter.
+    #[must_use]
+    pub fn adapter_info(&self) -> &wgpu::AdapterInfo {
+        &self.info
+    }
+
+    /// The texel format the LTC table was uploaded in.
+    #[must_use]
+    pub fn table_format(&self) -> TableFormat {
+        self.table_format
+    }
+
+    /// Renders `scene` at `width x height`: linear HDR radiance with the layout of
+    /// `polylight_render::render_cpu` (row-major from the top-left pixel).
+    pub fn render(&self, scene: &Scene, width: u32, height: u32) -> Result<HdrImage, GpuError> {
+        Ok(self.render_detailed(scene, width, height)?.image)
+    }
+
+    /// [`GpuRenderer::render`] with the hit object of every pixel and the count of
+    /// non-finite pixels.
+    pub fn render_detailed(&self, scene: &Scene, width: u32, height: u32) -> Result<GpuRender, GpuError> {
+        self.prepare(scene, width, height)?.draw_and_read_back()
+    }
+
+    /// Uploads `scene` and allocates the targets for `width x height`, ready to draw
+    /// repeatedly (what the benchmarks time).
+    pub fn prepare(&self, scene: &Scene, width: u32, height: u32) -> Result<GpuFrame<'_>, GpuError> {
+        GpuFrame::new(self, scene, width, height)
+    }
+}
+
+fn upload_table(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    table: &LtcTable,
+    format: TableFormat,
+) -> (wgpu::TextureView, wgpu::Sampler) {
+    let size = table.size() as u32;
+    let extent = wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 2 };
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("ltc table"),
+        size: extent,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: format.wgpu(),
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture: &texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        &table_bytes(table, format),
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(size * format.texel_bytes()),
+            rows_per_image: Some(size),
+        },
+        extent,
+    );
+    let view = texture.create_view(&wgpu::TextureViewDescriptor {
+        label: Some("ltc table"),
+        dimension: Some(wgpu::TextureViewDimension::D2Array),
+        ..Default::default()
+    });
+    let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("ltc table"),
+        address_mode_u: wgpu::AddressMode::ClampToEdge,
+        address_mode_v: wgpu::AddressMode::ClampToEdge,
+        address_mode_w: wgpu::AddressMode::ClampToEdge,
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        ..Default::default()
+    });
+    (view, sampler)
+}
+
+fn entry(binding: u32, visibility: wgpu::ShaderStages, ty: wgpu::BindingType) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry { binding, visibility, ty, count: None }
+}
+
+fn uniform() -> wgpu::BindingType {
+    wgpu::BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Uniform,
+        has_dynamic_offset: false,
+        min_binding_size: None,
+    }
+}
+
+fn storage() -> wgpu::BindingType {
+    wgpu::BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Storage { read_only: true },
+        has_dynamic_offset: false,
+        min_binding_size: None,
+    }
+}
+
+fn texture(sample_type: wgpu::TextureSampleType, dim: wgpu::TextureViewDimension) -> wgpu::BindingType {
+    wgpu::BindingType::Texture { sample_type, view_dimension: dim, multisampled: false }
+}
+
+fn visibility_pipeline(device: &wgpu::Device) -> (wgpu::BindGroupLayout, wgpu::RenderPipeline) {
+    use wgpu::ShaderStages as S;
+    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("visibility"),
+        entries: &[entry(0, S::VERTEX | S::FRAGMENT, uniform()), entry(1, S::FRAGMENT, storage())],
+    });
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("visibility.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(VISIBILITY_WGSL.into()),
+    });
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("visibility"),
+        bind_group_layouts: &[Some(&layout)],
+        immediate_size: 0,
+    });
+    let attribute = |shader_location, format, offset: usize| wgpu::VertexAttribute {
+        format,
+        offset: offset as u64,
+        shader_location,
+    };
+    use std::mem::offset_of;
+    use wgpu::VertexFormat as F;
+    let attributes = [
+        attribute(0, F::Float32x3, offset_of!(Vertex, position)),
+        attribute(1, F::Uint32, offset_of!(Vertex, object)),
+        attribute(2, F::Float32x3, offset_of!(Vertex, normal)),
+        attribute(3, F::Float32x3, offset_of!(Vertex, face_normal)),
+    ];
+    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("visibility"),
+        layout: Some(&pipeline_layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<Vertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &attributes,
+            })],
+        },
+        // Proxies are closed or two-sided: no culling, so a camera inside a sphere's cube or a
+        // box still sees the far faces.
+        primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Greater),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &[Some(FLOAT_TARGET.into()), Some(OBJECT_TARGET.into())],
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    (layout, pipeline)
+}
+
+fn shade_pipeline(device: &wgpu::Device) -> (wgpu::BindGroupLayout, wgpu::RenderPipeline) {
+    use wgpu::ShaderStages as S;
+    use wgpu::TextureSampleType as T;
+    use wgpu::TextureViewDimension as D;
+    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("shade"),
+        entries: &[
+            entry(0, S::FRAGMENT, uniform()),
+            entry(1, S::FRAGMENT, storage()),
+            entry(2, S::FRAGMENT, storage()),
+            entry(3, S::FRAGMENT, storage()),
+            entry(4, S::FRAGMENT, texture(T::Float { filterable: true }, D::D2Array)),
+            entry(5, S::FRAGMENT, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
+            entry(6, S::FRAGMENT, texture(T::Float { filterable: false }, D::D2)),
+            entry(7, S::FRAGMENT, texture(T::Uint, D::D2)),
+        ],
+    });
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("shade.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(SHADE_WGSL.into()),
+    });
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("shade"),
+        bind_group_layouts: &[Some(&layout)],
+        immediate_size: 0,
+    });
+    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("shade"),
+        layout: Some(&pipeline_layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_fullscreen"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: Default::default(),
+        // The full-screen triangle lies at depth 0, the visibility pass's "nothing hit": the
+        // test passes only where a hit wrote 1 / (1 + t) > 0, so background pixels never run
+        // the shader (early depth test) and keep the cleared 0, as the shader would write.
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(false),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some("fs_shade"),
+            compilation_options: Default::default(),
+            targets: &[Some(FLOAT_TARGET.into())],
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    (layout, pipeline)
+}

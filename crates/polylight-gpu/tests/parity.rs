@@ -1,0 +1,149 @@
+//! CPU-GPU parity: the default scene and every scene in the repository's `scenes/` folder,
+//! rendered small by both renderers and compared per pixel. Skips without a GPU adapter
+//! (fails instead with `POLYLIGHT_REQUIRE_GPU=1`).
+
+mod common;
+
+use polylight_render::cpu::render_cpu_scalar;
+use polylight_render::{CameraRays, Scene, SceneGeometry};
+use std::path::PathBuf;
+
+const WIDTH: u32 = 160;
+const HEIGHT: u32 = 90;
+
+/// The object index + 1 each CPU ray hits (0: none), by casting against one object at a time
+/// and keeping the nearest: the CPU's own intersection code, with the object kept.
+fn cpu_objects(scene: &Scene) -> Vec<u32> {
+    let rays = CameraRays::new(&scene.camera, WIDTH, HEIGHT);
+    let single: Vec<SceneGeometry> = scene
+        .objects
+        .iter()
+        .map(|o| SceneGeometry::new(&Scene { objects: vec![o.clone()], ..scene.clone() }))
+        .collect();
+    let mut ids = Vec::with_capacity((WIDTH * HEIGHT) as usize);
+    for y in 0..HEIGHT {
+        for x in 0..WIDTH {
+            let ray = rays.ray(x, y);
+            let mut best: Option<(f64, u32)> = None;
+            for (i, g) in single.iter().enumerate() {
+                if let Some(hit) = g.intersect(&ray)
+                    && best.is_none_or(|(t, _)| hit.t < t)
+                {
+                    best = Some((hit.t, i as u32 + 1));
+                }
+            }
+            ids.push(best.map_or(0, |(_, id)| id));
+        }
+    }
+    ids
+}
+
+fn scenes() -> Vec<(String, Scene)> {
+    let mut out = vec![("default".to_owned(), Scene::default_scene())];
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().path())
+        // default.toml is Scene::default_scene(), already in the list.
+        .filter(|p| p.extension().is_some_and(|x| x == "toml") && !p.ends_with("default.toml"))
+        .collect();
+    files.sort();
+    for path in files {
+        let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        out.push((path.file_name().unwrap().to_string_lossy().into_owned(), scene));
+    }
+    out
+}
+
+/// Tolerances, per channel, of `|gpu - cpu| / max(|cpu|, 1e-3 x mean of the CPU image)` (the
+/// floor keeps near-black pixels from dominating, as `polylight compare` does). The CPU side is
+/// the f64 scalar reference `render_cpu_scalar` (exact atan2 edge integrals).
+///
+/// - Median <= 1e-5: f32 rounding (2^-24 = 6e-8) over the ~100 operations per light, plus the
+///   rational edge integral's error (<= 1.5e-6 relative per edge, the core crate's test).
+///   Measured on llvmpipe: <= 2.3e-6 on every scene.
+/// - 99th percentile <= 2e-3: hardware bilinear filtering quantises weights to 8 bits on
+///   most GPUs (a host emulation moves the default scene's worst grazing highlight by 1.1e-3;
+///   llvmpipe filters in f32), plus f32 conditioning where the contour sum cancels (narrow
+///   lobes, small lights: the error grows with distance / size). Measured: <= 3.8e-4.
+/// - Every pixel <= 2.5e-2: a light crossing a point's horizon is cut where the f32 and f64
+///   horizons differ by rounding; the worst, a 2 cm light (tiny.toml) at the horizon of a
+///   sphere point of radiance 3e-4, is 1.1e-2 on llvmpipe.
+/// - With the Rgba16Float table fallback every table entry is rounded by up to 2^-11, so the
+///   percentile and maximum bounds get 5e-3 more (not exercised on llvmpipe, which has
+///   FLOAT32_FILTERABLE).
+const MEDIAN_TOLERANCE: f64 = 1e-5;
+const P99_TOLERANCE: f64 = 2e-3;
+const MAX_TOLERANCE: f64 = 2.5e-2;
+const F16_TABLE_EXTRA: f64 = 5e-3;
+
+/// Pixels where the two renderers hit different objects (f32 vs f64 ray tests at silhouettes)
+/// are excluded from the comparison; there may be at most 0.5% of them (measured: 0 on every
+/// scene at 160x90), and each must be on an object boundary of the CPU image (a 4-neighbour
+/// hits something else), i.e. really a silhouette.
+const MAX_SILHOUETTE_FRACTION: f64 = 0.005;
+
+fn on_boundary(ids: &[u32], i: usize) -> bool {
+    let (x, y) = ((i as u32 % WIDTH) as i64, (i as u32 / WIDTH) as i64);
+    [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().any(|(dx, dy)| {
+        let (nx, ny) = (x + dx, y + dy);
+        (0..i64::from(WIDTH)).contains(&nx)
+            && (0..i64::from(HEIGHT)).contains(&ny)
+            && ids[(nx + ny * i64::from(WIDTH)) as usize] != ids[i]
+    })
+}
+
+#[test]
+fn gpu_matches_cpu_on_every_scene() {
+    let Some(gpu) = common::renderer("gpu_matches_cpu_on_every_scene") else { return };
+    eprintln!("adapter {} ({:?}), table {:?}", gpu.adapter_name(), gpu.backend(), gpu.table_format());
+    let extra = if gpu.table_format() == polylight_gpu::TableFormat::Rgba16Float { F16_TABLE_EXTRA } else { 0.0 };
+    for (name, scene) in scenes() {
+        let cpu = render_cpu_scalar(&scene, WIDTH, HEIGHT);
+        let ids = cpu_objects(&scene);
+        let g = gpu.render_detailed(&scene, WIDTH, HEIGHT).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(g.non_finite_pixels, 0, "{name}: non-finite GPU pixels");
+        assert!(g.image.pixels.iter().flatten().all(|c| c.is_finite()), "{name}: NaN in the GPU image");
+        let mean: f64 =
+            cpu.image.pixels.iter().flatten().map(|&c| f64::from(c)).sum::<f64>() / (3 * cpu.image.pixels.len()) as f64;
+        let mut silhouettes = 0;
+        let mut errors: Vec<f64> = Vec::new();
+        let mut worst = (0.0f64, 0usize);
+        for (i, (c, gp)) in cpu.image.pixels.iter().zip(&g.image.pixels).enumerate() {
+            if ids[i] != g.objects[i] {
+                assert!(
+                    on_boundary(&ids, i),
+                    "{name}: pixel {i} hits object {} on the GPU, {} on the CPU, away from any silhouette",
+                    g.objects[i],
+                    ids[i]
+                );
+                silhouettes += 1;
+                continue;
+            }
+            for k in 0..3 {
+                let (c, gv) = (f64::from(c[k]), f64::from(gp[k]));
+                let rel = (gv - c).abs() / c.abs().max(1e-3 * mean);
+                errors.push(rel);
+                if rel > worst.0 {
+                    worst = (rel, i);
+                }
+            }
+        }
+        errors.sort_by(f64::total_cmp);
+        let q = |f: f64| errors[((errors.len() - 1) as f64 * f) as usize];
+        let (wx, wy) = (worst.1 as u32 % WIDTH, worst.1 as u32 / WIDTH);
+        eprintln!(
+            "{name}: silhouette pixels {silhouettes}, relative error median {:.2e} p99 {:.2e} max {:.2e} at ({wx}, {wy}): cpu {:?} gpu {:?}",
+            q(0.5),
+            q(0.99),
+            worst.0,
+            cpu.image.pixels[worst.1],
+            g.image.pixels[worst.1]
+        );
+        let fraction = f64::from(silhouettes) / f64::from(WIDTH * HEIGHT);
+        assert!(fraction <= MAX_SILHOUETTE_FRACTION, "{name}: {silhouettes} silhouette pixels");
+        assert!(q(0.5) <= MEDIAN_TOLERANCE, "{name}: median relative error {:.3e}", q(0.5));
+        assert!(q(0.99) <= P99_TOLERANCE + extra, "{name}: p99 relative error {:.3e}", q(0.99));
+        assert!(worst.0 <= MAX_TOLERANCE + extra, "{name}: max relative error {:.3e} at ({wx}, {wy})", worst.0);
+    }
+}

@@ -1,0 +1,145 @@
+//! Frame times of the CPU renderer.
+//!
+//! - `shade_1080p/*`: the SIMD shading pass alone over a stored 1920x1080 G-buffer of a floor
+//!   that fills the frame (camera 4 m up looking down at 45 degrees, roughness 0.25), with 1,
+//!   4, 16 and 64 quad lights, one hexagon and one 16-gon (all above the floor, facing down),
+//!   and one quad that crosses the floor (the clipping path in every pixel). Rows in parallel.
+//! - `visibility_1080p/default`: primary visibility alone (the G-buffer of the default scene).
+//! - `render_cpu_1080p/default`: the whole `render_cpu` of the default scene (4 lights).
+//! - `render_270p/{simd,scalar}`: `render_cpu` and the scalar f64 `render_cpu_scalar` of the
+//!   default scene at 480x270, for their ratio.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use polylight::LtcTable;
+use polylight_render::camera_ray::CameraRays;
+use polylight_render::cpu::{render_cpu_scalar, visibility_row};
+use polylight_render::simd::{GBuffer, KernelLight, MaterialTables, shade_gbuffer};
+use polylight_render::{Scene, SceneGeometry, render_cpu};
+use rayon::prelude::*;
+use std::fmt::Write;
+use std::hint::black_box;
+use std::time::Duration;
+
+const W: u32 = 1920;
+const H: u32 = 1080;
+
+/// A floor filling the frame, and `lights` (TOML `[[light]]` tables).
+fn floor_scene(lights: &str) -> Scene {
+    let text = format!(
+        r#"[camera]
+position = [0, 4, 4]
+look_at = [0, 0, 0]
+fov_y_deg = 40
+
+[[material]]
+name = "floor"
+base_color = [0.6, 0.6, 0.6]
+roughness = 0.25
+
+[[object]]
+shape = "plane"
+scale = [100, 1, 100]
+material = "floor"
+{lights}"#
+    );
+    Scene::parse(&text, "bench.toml").expect("the bench scene is valid")
+}
+
+/// `count` 1 m x 1 m quads 2.5 m up facing down, on a grid over the visible floor.
+fn quads(count: usize) -> String {
+    let side = (count as f64).sqrt().ceil() as usize;
+    let mut out = String::new();
+    for i in 0..count {
+        let (gx, gz) = ((i % side) as f64, (i / side) as f64);
+        let step = 6.0 / side as f64;
+        let (x, z) = (-3.0 + step * (gx + 0.5), -3.5 + step * (gz + 0.5));
+        writeln!(
+            out,
+            "[[light]]\nshape = \"rectangle\"\ntranslation = [{x}, 2.5, {z}]\nrotation_deg = [90, 0, 0]\nscale = [0.5, 0.5, 1]\nintensity = {}\n",
+            8.0 / count as f64
+        )
+        .unwrap();
+    }
+    out
+}
+
+/// One regular `sides`-gon of radius 0.7, 2.5 m up, facing down.
+fn polygon_light(sides: usize) -> String {
+    format!(
+        "[[light]]\nshape = \"polygon\"\nsides = {sides}\ntranslation = [0, 2.5, -1]\nrotation_deg = [90, 0, 0]\nscale = [0.7, 0.7, 1]\nintensity = 5\n"
+    )
+}
+
+/// A 2 m x 2 m quad standing on the floor, half of it below: every floor pixel clips it.
+const CROSSING: &str = "[[light]]\nshape = \"rectangle\"\ntranslation = [0, 0, -2]\nrotation_deg = [0, 0, 0]\nscale = [1, 1, 1]\nintensity = 5\ntwo_sided = true\n";
+
+/// The G-buffer rows of `scene` at W x H.
+fn gbuffer_rows(scene: &Scene) -> Vec<GBuffer> {
+    let rays = CameraRays::new(&scene.camera, W, H);
+    let geometry = SceneGeometry::new(scene);
+    (0..H)
+        .into_par_iter()
+        .map(|y| {
+            let mut g = GBuffer::with_capacity(W as usize);
+            visibility_row(&geometry, &rays, scene.camera.position, y, W, &mut g);
+            g
+        })
+        .collect()
+}
+
+fn shade_rows(rows: &[GBuffer], tables: &MaterialTables, lights: &[KernelLight], out: &mut [[f32; 3]]) -> usize {
+    rows.par_iter().zip(out.par_chunks_mut(W as usize)).map(|(g, row)| shade_gbuffer(g, tables, lights, row)).sum()
+}
+
+fn bench(c: &mut Criterion) {
+    let mut out = vec![[0.0f32; 3]; (W * H) as usize];
+    let mut group = c.benchmark_group("shade_1080p");
+    group.sample_size(10);
+    let cases: Vec<(String, String)> = [1, 4, 16, 64]
+        .iter()
+        .map(|&n| (format!("quads_{n}"), quads(n)))
+        .chain([("hexagon".into(), polygon_light(6)), ("16gon".into(), polygon_light(16))])
+        .chain([("quad_crossing".into(), CROSSING.to_owned())])
+        .collect();
+    let base = floor_scene("");
+    let rows = gbuffer_rows(&base);
+    for (name, lights) in &cases {
+        let scene = floor_scene(lights);
+        let tables = MaterialTables::new(LtcTable::ggx(), &scene.materials);
+        let lights: Vec<_> = scene.lights.iter().map(|l| KernelLight::new(l, scene.camera.position)).collect();
+        group.bench_function(name.as_str(), |b| b.iter(|| black_box(shade_rows(&rows, &tables, &lights, &mut out))));
+    }
+    group.finish();
+
+    let scene = Scene::default_scene();
+    let mut group = c.benchmark_group("visibility_1080p");
+    group.sample_size(10);
+    group.bench_function("default", |b| b.iter(|| black_box(gbuffer_rows(&scene))));
+    group.finish();
+
+    let mut group = c.benchmark_group("shade_1080p_default_scene");
+    group.sample_size(10);
+    let rows = gbuffer_rows(&scene);
+    let tables = MaterialTables::new(LtcTable::ggx(), &scene.materials);
+    let lights: Vec<_> = scene.lights.iter().map(|l| KernelLight::new(l, scene.camera.position)).collect();
+    group.bench_function("4_lights", |b| b.iter(|| black_box(shade_rows(&rows, &tables, &lights, &mut out))));
+    group.finish();
+
+    let mut group = c.benchmark_group("render_cpu_1080p");
+    group.sample_size(10);
+    group.bench_function("default", |b| b.iter(|| black_box(render_cpu(&scene, W, H))));
+    group.finish();
+
+    let mut group = c.benchmark_group("render_270p");
+    group.sample_size(10);
+    group.bench_function("simd", |b| b.iter(|| black_box(render_cpu(&scene, 480, 270))));
+    group.bench_function("scalar", |b| b.iter(|| black_box(render_cpu_scalar(&scene, 480, 270))));
+    group.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
+    targets = bench
+}
+criterion_main!(benches);

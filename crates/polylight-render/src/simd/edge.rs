@@ -1,0 +1,43 @@
+//! The z component of one edge's contour integral, one chunk of lanes at a time.
+
+use super::lanes::{Lanes, V3};
+
+/// The rational part of [`polylight::polygon::theta_over_sin_fast`] in f32 lanes: Hill and
+/// Heitz's fit of `theta / sin(theta) / (2 pi)` from `y = |cos(theta)|` ("Real-Time Area
+/// Lighting: a Journey from Research to Production", SIGGRAPH 2016 course).
+#[inline(always)]
+#[must_use]
+pub fn theta_over_sin_fit(y: Lanes) -> Lanes {
+    let a = Lanes::splat(0.8543985) + (Lanes::splat(0.4965155) + Lanes::splat(0.0145206) * y) * y;
+    let b = Lanes::splat(3.417594) + (Lanes::splat(4.1616724) + y) * y;
+    a / b
+}
+
+/// `z` of the edge integral `theta * normalize(a x b) / (2 pi)` between unit vectors `a` and
+/// `b` by the fast form (Heitz et al. 2016, eq. 11; Lambert 1760): `(a x b).z` times
+/// `theta / sin(theta) / (2 pi)`, which for `a . b > 0` is [`theta_over_sin_fit`] and otherwise
+/// `0.5 / sin - fit(|a . b|)` (`theta/sin = pi/sin - (pi - theta)/sin`), as in
+/// [`polylight::polygon::theta_over_sin_fast`] with its floor `sin^2 >= 1e-7`.
+///
+/// One deliberate difference: for obtuse edges `sin` is `|a x b|`, not `sqrt(1 - (a.b)^2)`.
+/// Equal in exact arithmetic, but in f32 the latter loses all digits for nearly opposite
+/// vertices (a shading point close to a light's plane): its relative error is `eps / sin^2`
+/// against `eps / sin` for the cross product.
+#[inline(always)]
+#[must_use]
+pub fn edge_z(a: V3, b: V3) -> Lanes {
+    let cross_z = a.x * b.y - a.y * b.x;
+    let x = a.dot(b);
+    let v = theta_over_sin_fit(x.abs());
+    let positive = x.simd_gt(Lanes::ZERO);
+    // Edges spanning more than 90 degrees are rare for lights at any distance: pay for the
+    // square root only when a lane has one.
+    if positive.all() {
+        return cross_z * v;
+    }
+    let cross_x = a.y * b.z - a.z * b.y;
+    let cross_y = a.z * b.x - a.x * b.z;
+    let sin2 = (cross_x * cross_x + cross_y * cross_y + cross_z * cross_z).max(Lanes::splat(1e-7));
+    let far = Lanes::splat(0.5) / sin2.sqrt() - v;
+    cross_z * positive.select(v, far)
+}

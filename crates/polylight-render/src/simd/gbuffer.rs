@@ -1,0 +1,76 @@
+//! The G-buffer: what primary visibility leaves for shading, as structure of arrays.
+
+use crate::intersect::Hit;
+use glam::DVec3;
+
+/// The material index of a pixel that sees nothing.
+pub const MISS: u32 = u32::MAX;
+
+/// Hit points in structure-of-arrays form, padded with misses to a multiple of 8 lanes.
+/// Positions are relative to the eye (so the view direction is `-position`), in f32.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GBuffer {
+    /// Position x, y, z relative to the eye.
+    pub position: [Vec<f32>; 3],
+    /// Unit shading normal x, y, z.
+    pub normal: [Vec<f32>; 3],
+    /// Index into the scene's materials, or [`MISS`].
+    pub material: Vec<u32>,
+    len: usize,
+}
+
+impl GBuffer {
+    /// An empty buffer with room for `capacity` pixels.
+    #[must_use]
+    pub fn with_capacity(capacity: usize) -> Self {
+        let capacity = capacity.next_multiple_of(8);
+        let v = || Vec::with_capacity(capacity);
+        Self { position: [v(), v(), v()], normal: [v(), v(), v()], material: Vec::with_capacity(capacity), len: 0 }
+    }
+
+    /// Removes every pixel (keeps the allocation).
+    pub fn clear(&mut self) {
+        self.position.iter_mut().chain(&mut self.normal).for_each(Vec::clear);
+        self.material.clear();
+        self.len = 0;
+    }
+
+    /// Appends a pixel: a hit seen from `eye`, or a miss.
+    pub fn push(&mut self, hit: Option<&Hit>, eye: DVec3) {
+        match hit {
+            Some(hit) => self.push_raw((hit.position - eye).to_array(), hit.normal.to_array(), hit.material as u32),
+            None => self.push_raw([0.0; 3], [0.0, 0.0, 1.0], MISS),
+        }
+    }
+
+    /// Appends a pixel from eye-relative position, unit normal and material (or [`MISS`]).
+    pub fn push_raw(&mut self, position: [f64; 3], normal: [f64; 3], material: u32) {
+        for (k, (p, n)) in position.iter().zip(normal).enumerate() {
+            self.position[k].push(*p as f32);
+            self.normal[k].push(n as f32);
+        }
+        self.material.push(material);
+        self.len += 1;
+    }
+
+    /// Pixels pushed (without the padding).
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// True when no pixel was pushed.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Pads with misses to a multiple of 8 lanes: the kernel reads whole chunks.
+    pub fn pad(&mut self) {
+        let len = self.len;
+        while !self.material.len().is_multiple_of(8) {
+            self.push_raw([0.0; 3], [0.0, 0.0, 1.0], MISS);
+        }
+        self.len = len;
+    }
+}

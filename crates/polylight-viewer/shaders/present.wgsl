@@ -1,0 +1,85 @@
+// polylight view: the view's final colour, one full-screen triangle.
+// Mode 0 shows the LTC radiance, 1 the Monte Carlo reference, 2 their difference
+// mean_c |ltc - ref| / max(|ref|, eps) through viridis (polylight compare's heat map).
+// Radiance goes through the PNG pipeline of polylight_render::image_out: exposure, Narkowicz's
+// ACES fit clamped to [0, 1], then the sRGB OETF (skipped when the target is an sRGB format,
+// whose store applies it).
+
+struct Params {
+    mode: u32,
+    apply_oetf: u32,
+    exposure: f32,
+    heat_max: f32,
+    eps: f32,
+    pad0: f32,
+    pad1: f32,
+    pad2: f32,
+}
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var ltc_radiance: texture_2d<f32>;
+@group(0) @binding(2) var reference_radiance: texture_2d<f32>;
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
+    let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
+    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
+// Narkowicz 2016, "ACES Filmic Tone Mapping Curve": x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14).
+fn aces_fitted(x: vec3<f32>) -> vec3<f32> {
+    let y = max(x, vec3<f32>(0.0));
+    return clamp(y * (2.51 * y + 0.03) / (y * (2.43 * y + 0.59) + 0.14), vec3<f32>(0.0), vec3<f32>(1.0));
+}
+
+// IEC 61966-2-1: 12.92 y below 0.0031308, else 1.055 y^(1/2.4) - 0.055.
+fn srgb_oetf(y: vec3<f32>) -> vec3<f32> {
+    let lo = 12.92 * y;
+    let hi = 1.055 * pow(max(y, vec3<f32>(0.0031308)), vec3<f32>(1.0 / 2.4)) - 0.055;
+    return select(hi, lo, y <= vec3<f32>(0.0031308));
+}
+
+// sRGB -> linear, for an sRGB target (so the store's OETF gives back the sRGB value).
+fn srgb_eotf(v: vec3<f32>) -> vec3<f32> {
+    let lo = v / 12.92;
+    let hi = pow((v + 0.055) / 1.055, vec3<f32>(2.4));
+    return select(hi, lo, v <= vec3<f32>(0.04045));
+}
+
+// Viridis (van der Walt and Smith; viridisLite's viridis(9) stops, as polylight compare),
+// sRGB-encoded, linearly interpolated.
+fn viridis(t: f32) -> vec3<f32> {
+    var stops = array<vec3<f32>, 9>(
+        vec3<f32>(68.0, 1.0, 84.0), vec3<f32>(71.0, 45.0, 123.0), vec3<f32>(59.0, 82.0, 139.0),
+        vec3<f32>(44.0, 114.0, 142.0), vec3<f32>(33.0, 144.0, 140.0), vec3<f32>(39.0, 173.0, 129.0),
+        vec3<f32>(93.0, 200.0, 99.0), vec3<f32>(170.0, 220.0, 50.0), vec3<f32>(253.0, 231.0, 37.0),
+    );
+    let x = clamp(t, 0.0, 1.0) * 8.0;
+    let i = min(u32(floor(x)), 7u);
+    let f = x - f32(i);
+    return mix(stops[i], stops[i + 1u], f) / 255.0;
+}
+
+@fragment
+fn fs_present(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    let size = vec2<i32>(textureDimensions(ltc_radiance));
+    let p = clamp(vec2<i32>(position.xy), vec2<i32>(0), size - 1);
+    let a = textureLoad(ltc_radiance, p, 0).rgb;
+    let b = textureLoad(reference_radiance, p, 0).rgb;
+    var encoded: vec3<f32>;
+    if params.mode == 2u {
+        let rel = abs(a - b) / max(abs(b), vec3<f32>(params.eps));
+        encoded = viridis((rel.x + rel.y + rel.z) / 3.0 / params.heat_max);
+    } else {
+        let x = select(a, b, params.mode == 1u);
+        let mapped = aces_fitted(x * params.exposure);
+        if params.apply_oetf == 0u {
+            return vec4<f32>(mapped, 1.0);
+        }
+        encoded = srgb_oetf(mapped);
+    }
+    if params.apply_oetf == 0u {
+        return vec4<f32>(srgb_eotf(encoded), 1.0);
+    }
+    return vec4<f32>(encoded, 1.0);
+}

@@ -1,0 +1,653 @@
+//! The window: winit 0.30's [`ApplicationHandler`], the wgpu surface, egui, and the frame loop
+//! that renders LTC through `polylight_gpu`, accumulates the reference and runs scripts.
+//!
+//! Keys (when egui does not have the keyboard): `R` reset the camera, `1`/`2`/`3` (or `Tab`)
+//! the modes LTC / reference / difference, `P` screenshot, `Ctrl+S` save the scene, `Escape`
+//! clear the selection.
+
+use crate::ViewerOptions;
+use crate::controls::{Button, Modifiers, Mouse};
+use crate::error::ViewerError;
+use crate::panel::{self, PanelState, Request, Stats};
+use crate::present::{PresentParams, Presenter};
+use crate::reference_worker::ReferenceWorker;
+use crate::scene_toml;
+use crate::script::Step;
+use crate::session::{Action, Mode, Session};
+use polylight_gpu::GpuRenderer;
+use polylight_render::HdrImage;
+use std::collections::VecDeque;
+use std::path::Path;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+use winit::application::ApplicationHandler;
+use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow};
+use winit::keyboard::{Key, NamedKey};
+use winit::window::{Window, WindowId};
+
+/// Frames averaged by the overlay's frame time.
+const FRAME_WINDOW: usize = 30;
+
+/// The window, its surface and device, and egui.
+struct Gfx {
+    window: Arc<Window>,
+    surface: wgpu::Surface<'static>,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    config: wgpu::SurfaceConfiguration,
+    presenter: Presenter,
+    egui_ctx: egui::Context,
+    egui_state: egui_winit::State,
+    egui_renderer: egui_wgpu::Renderer,
+}
+
+/// What is in the LTC texture: the session revision and size it was rendered for.
+type LtcKey = (u64, u32, u32);
+
+/// A running `bench` step.
+struct Bench {
+    left: u32,
+    frames: u32,
+    total: Duration,
+    ltc: Duration,
+}
+
+/// The viewer application.
+pub struct App {
+    options: ViewerOptions,
+    session: Session,
+    gpu: Option<GpuRenderer>,
+    gfx: Option<Gfx>,
+    mouse: Mouse,
+    worker: ReferenceWorker,
+    ltc_key: Option<LtcKey>,
+    ltc_image: Option<HdrImage>,
+    objects: Vec<u32>,
+    reference_eps: f32,
+    panel: PanelState,
+    stats: Stats,
+    frame_times: VecDeque<Duration>,
+    last_frame: Option<Instant>,
+    script: VecDeque<Step>,
+    wait_frames: u32,
+    bench: Option<Bench>,
+    /// Set when the viewer must stop with an error.
+    pub error: Option<ViewerError>,
+}
+
+impl App {
+    /// A viewer for `options` (the window opens when the event loop resumes).
+    #[must_use]
+    pub fn new(options: ViewerOptions) -> Self {
+        let session = Session::new(options.scene.clone());
+        let panel = PanelState {
+            screenshot_path: options.screenshot_path.display().to_string(),
+            scene_path: options.save_path.display().to_string(),
+            heat_max: 0.1,
+            status: String::new(),
+        };
+        let script = options.script.clone().unwrap_or_default().into();
+        Self {
+            options,
+            session,
+            gpu: None,
+            gfx: None,
+            mouse: Mouse::default(),
+            worker: ReferenceWorker::default(),
+            ltc_key: None,
+            ltc_image: None,
+            objects: Vec::new(),
+            reference_eps: 1e-12,
+            panel,
+            stats: Stats::default(),
+            frame_times: VecDeque::new(),
+            last_frame: None,
+            script,
+            wait_frames: 0,
+            bench: None,
+            error: None,
+        }
+    }
+
+    fn fail(&mut self, event_loop: &ActiveEventLoop, error: ViewerError) {
+        self.error.get_or_insert(error);
+        event_loop.exit();
+    }
+
+    fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<(), ViewerError> {
+        let (w, h) = self.options.size;
+        let attributes = Window::default_attributes()
+            .with_title("polylight view")
+            .with_inner_size(winit::dpi::PhysicalSize::new(w, h));
+        let window = Arc::new(event_loop.create_window(attributes).map_err(|e| ViewerError::NoDisplay(e.to_string()))?);
+        let mut desc =
+            wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(event_loop.owned_display_handle()));
+        desc.backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::all());
+        let instance = wgpu::Instance::new(desc);
+        let surface = instance
+            .create_surface(window.clone())
+            .map_err(|e| ViewerError::Start(format!("no window surface: {e}")))?;
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            compatible_surface: Some(&surface),
+            force_fallback_adapter: false,
+            apply_limit_buckets: false,
+        }))
+        .map_err(|e| ViewerError::NoAdapter(format!("none can draw to the window: {e}")))?;
+        let (device, queue) = pollster::block_on(
+            adapter.request_device(&wgpu::DeviceDescriptor { label: Some("polylight view"), ..Default::default() }),
+        )
+        .map_err(|e| ViewerError::Start(format!("the adapter {} gave no device: {e}", adapter.get_info().name)))?;
+        let caps = surface.get_capabilities(&adapter);
+        // A linear (non-sRGB) target: the present shader writes the PNG's sRGB bytes itself,
+        // and egui blends in that space.
+        let format = caps.formats.iter().copied().find(|f| !f.is_srgb()).or(caps.formats.first().copied());
+        let format = format.ok_or_else(|| ViewerError::Start("the window surface offers no format".into()))?;
+        let size = window.inner_size();
+        // No vsync where possible, so the overlay shows the true cost of a frame.
+        let present_mode = [wgpu::PresentMode::Immediate, wgpu::PresentMode::Mailbox]
+            .into_iter()
+            .find(|m| caps.present_modes.contains(m))
+            .unwrap_or(wgpu::PresentMode::Fifo);
+        let config = wgpu::SurfaceConfiguration {
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            format,
+            color_space: wgpu::SurfaceColorSpace::Auto,
+            width: size.width.max(1),
+            height: size.height.max(1),
+            present_mode,
+            desired_maximum_frame_latency: 2,
+            alpha_mode: caps.alpha_modes.first().copied().unwrap_or(wgpu::CompositeAlphaMode::Auto),
+            view_formats: vec![],
+        };
+        surface.configure(&device, &config);
+        let gpu = GpuRenderer::new().map_err(|e| ViewerError::NoAdapter(e.to_string()))?;
+        self.stats.adapter =
+            format!("{} ({:?}), LTC on {}", adapter.get_info().name, adapter.get_info().backend, gpu.adapter_name());
+        let egui_ctx = egui::Context::default();
+        let max_side = device.limits().max_texture_dimension_2d as usize;
+        let egui_state = egui_winit::State::new(
+            egui_ctx.clone(),
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            None,
+            Some(max_side),
+        );
+        let egui_renderer = egui_wgpu::Renderer::new(&device, format, egui_wgpu::RendererOptions::default());
+        let presenter = Presenter::new(&device);
+        self.gpu = Some(gpu);
+        self.gfx = Some(Gfx { window, surface, device, queue, config, presenter, egui_ctx, egui_state, egui_renderer });
+        Ok(())
+    }
+
+    fn view_size(&self) -> (u32, u32) {
+        self.gfx.as_ref().map_or((1, 1), |g| (g.config.width, g.config.height))
+    }
+
+    fn view_f64(&self) -> (f64, f64) {
+        let (w, h) = self.view_size();
+        (f64::from(w), f64::from(h))
+    }
+
+    fn act(&mut self, action: &Action) {
+        if let Err(e) = self.session.apply(action) {
+            self.panel.status = e.to_string();
+        }
+    }
+
+    fn mouse_moved(&mut self, x: f64, y: f64) {
+        let view = self.view_f64();
+        for a in self.mouse.moved(x, y, &self.session, view) {
+            self.act(&a);
+        }
+    }
+
+    fn mouse_released(&mut self, button: Button) {
+        let view = self.view_f64();
+        let (key, objects) = (self.ltc_key, &self.objects);
+        let pick = |x: f64, y: f64| object_at(key, objects, x, y);
+        let actions = self.mouse.release(button, &self.session, view, &pick);
+        for a in actions {
+            self.act(&a);
+        }
+    }
+
+    fn key(&mut self, name: &str, event_loop: &ActiveEventLoop) {
+        match name {
+            "r" => self.act(&Action::ResetCamera),
+            "1" => self.act(&Action::SetMode(Mode::Ltc)),
+            "2" => self.act(&Action::SetMode(Mode::Reference)),
+            "3" => self.act(&Action::SetMode(Mode::Difference)),
+            "tab" => {
+                let next = match self.session.mode {
+                    Mode::Ltc => Mode::Reference,
+                    Mode::Reference => Mode::Difference,
+                    Mode::Difference => Mode::Ltc,
+                };
+                self.act(&Action::SetMode(next));
+            }
+            "p" => self.request(Request::Screenshot, event_loop),
+            "ctrl+s" => self.request(Request::SaveScene, event_loop),
+            "escape" => self.act(&Action::Select(None)),
+            _ => {}
+        }
+    }
+
+    fn request(&mut self, request: Request, _event_loop: &ActiveEventLoop) {
+        let result = match request {
+            Request::Screenshot => {
+                let path = self.panel.screenshot_path.clone();
+                self.screenshot(Path::new(&path)).map(|()| format!("saved {path}"))
+            }
+            Request::SaveScene => {
+                let path = self.panel.scene_path.clone();
+                scene_toml::save(&self.session.scene_for_render(), Path::new(&path))
+                    .map(|()| format!("saved {path}"))
+                    .map_err(|e| e.to_string())
+            }
+        };
+        self.panel.status = match result {
+            Ok(s) => s,
+            Err(e) => format!("error: {e}"),
+        };
+    }
+
+    fn present_params(&self) -> PresentParams {
+        PresentParams {
+            mode: match self.session.mode {
+                Mode::Ltc => 0,
+                Mode::Reference => 1,
+                Mode::Difference => 2,
+            },
+            apply_oetf: 1,
+            exposure: 2f64.powf(self.session.camera.camera.exposure_ev) as f32,
+            heat_max: self.panel.heat_max as f32,
+            eps: self.reference_eps,
+            pad: [0.0; 3],
+        }
+    }
+
+    /// The view as presented (without the egui layer), as a PNG.
+    fn screenshot(&mut self, path: &Path) -> Result<(), String> {
+        let params = self.present_params();
+        let gfx = self.gfx.as_mut().ok_or("no window")?;
+        let (w, h, rgb) = gfx.presenter.screenshot(&gfx.device, &gfx.queue, params)?;
+        image::save_buffer_with_format(path, &rgb, w, h, image::ColorType::Rgb8, image::ImageFormat::Png)
+            .map_err(|e| format!("writing {}: {e}", path.display()))
+    }
+
+    /// Re-renders LTC if the view changed (or a bench forces it); returns its time.
+    fn update_ltc(&mut self, force: bool) -> Result<Option<Duration>, ViewerError> {
+        let (w, h) = self.view_size();
+        let key = (self.session.revision, w, h);
+        if !force && self.ltc_key == Some(key) {
+            return Ok(None);
+        }
+        let start = Instant::now();
+        let scene = self.session.scene_for_render();
+        let gpu = self.gpu.as_ref().ok_or_else(|| ViewerError::Start("no renderer".into()))?;
+        let render = gpu.render_detailed(&scene, w, h).map_err(|e| ViewerError::Start(e.to_string()))?;
+        let gfx = self.gfx.as_mut().ok_or_else(|| ViewerError::Start("no window".into()))?;
+        gfx.presenter.upload_ltc(&gfx.device, &gfx.queue, &render.image);
+        self.objects = render.objects;
+        self.ltc_image = Some(render.image);
+        if self.ltc_key.is_some_and(|k| (k.1, k.2) != (w, h)) {
+            self.worker.stop();
+        }
+        self.ltc_key = Some(key);
+        Ok(Some(start.elapsed()))
+    }
+
+    fn update_reference(&mut self) {
+        if self.session.mode == Mode::Ltc {
+            self.worker.stop();
+            return;
+        }
+        let (w, h) = self.view_size();
+        self.worker.ensure(&self.session.scene_for_render(), self.session.revision, w, h);
+        match self.worker.take() {
+            Some(Ok(p)) => {
+                let eps = reference_eps(&p.mean);
+                self.reference_eps = eps as f32;
+                self.stats.mean_relative_error = self.ltc_image.as_ref().map(|a| mean_relative_error(a, &p.mean, eps));
+                self.stats.reference_stderr = Some(p.relative_stderr);
+                if let Some(gfx) = self.gfx.as_mut() {
+                    gfx.presenter.upload_reference(&gfx.queue, &p.mean);
+                }
+            }
+            Some(Err(e)) => self.panel.status = format!("reference: {e}"),
+            None => {}
+        }
+        self.stats.reference_samples = self.worker.samples;
+    }
+
+    /// Runs script steps until one has to wait for a frame. Returns false to quit.
+    fn run_script(&mut self, event_loop: &ActiveEventLoop) -> Result<bool, ViewerError> {
+        if self.wait_frames > 0 {
+            self.wait_frames -= 1;
+            return Ok(true);
+        }
+        if self.bench.is_some() {
+            return Ok(true);
+        }
+        while let Some(step) = self.script.pop_front() {
+            match step {
+                Step::Frames(n) => {
+                    self.wait_frames = n.saturating_sub(1);
+                    return Ok(true);
+                }
+                Step::Act(a) => {
+                    self.session.apply(&a).map_err(|e| ViewerError::Script(format!("{a:?}: {e}")))?;
+                }
+                Step::MouseMove(x, y) => {
+                    self.mouse_moved(x, y);
+                    return Ok(true);
+                }
+                Step::MouseDown(b, m) => {
+                    self.mouse.modifiers = m;
+                    self.mouse.press(b);
+                }
+                Step::MouseUp(b) => {
+                    self.mouse_released(b);
+                    self.mouse.modifiers = Modifiers::default();
+                    return Ok(true);
+                }
+                Step::Scroll(s, m) => {
+                    self.mouse.modifiers = m;
+                    for a in self.mouse.scroll(s, &self.session) {
+                        self.act(&a);
+                    }
+                    self.mouse.modifiers = Modifiers::default();
+                }
+                Step::Key(k) => self.key(&k, event_loop),
+                Step::WaitSamples(n) => {
+                    if self.session.mode == Mode::Ltc {
+                        return Err(ViewerError::Script("wait-samples needs mode reference or difference".into()));
+                    }
+                    if self.worker.samples < n {
+                        self.script.push_front(Step::WaitSamples(n));
+                        std::thread::sleep(Duration::from_millis(20));
+                        return Ok(true);
+                    }
+                }
+                Step::Screenshot(p) => {
+                    // The LTC image must show the current view first.
+                    self.update_ltc(false)?;
+                    self.screenshot(&p).map_err(ViewerError::Script)?;
+                    println!("polylight view: saved {}", p.display());
+                }
+                Step::SaveScene(p) => {
+                    scene_toml::save(&self.session.scene_for_render(), &p)
+                        .map_err(|e| ViewerError::Script(e.to_string()))?;
+                    println!("polylight view: saved {}", p.display());
+                }
+                Step::Bench(n) => {
+                    self.bench = Some(Bench { left: n, frames: 0, total: Duration::ZERO, ltc: Duration::ZERO });
+                    return Ok(true);
+                }
+                Step::Quit => return Ok(false),
+            }
+        }
+        if self.options.script.is_some() && self.options.quit_after_script {
+            return Ok(false);
+        }
+        Ok(true)
+    }
+
+    fn redraw(&mut self, event_loop: &ActiveEventLoop) -> Result<(), ViewerError> {
+        let frame_start = Instant::now();
+        if let Some(last) = self.last_frame.replace(frame_start) {
+            self.frame_times.push_back(frame_start - last);
+            if self.frame_times.len() > FRAME_WINDOW {
+                self.frame_times.pop_front();
+            }
+            let total: Duration = self.frame_times.iter().sum();
+            self.stats.frame_ms = total.as_secs_f64() * 1000.0 / self.frame_times.len() as f64;
+        }
+        if !self.run_script(event_loop)? {
+            event_loop.exit();
+            return Ok(());
+        }
+        let forced = self.bench.is_some();
+        if let Some(t) = self.update_ltc(forced)? {
+            self.stats.ltc_ms = t.as_secs_f64() * 1000.0;
+        }
+        self.update_reference();
+        let view = self.view_f64();
+        let params = self.present_params();
+        let Some(gfx) = self.gfx.as_mut() else { return Ok(()) };
+        let raw = gfx.egui_state.take_egui_input(&gfx.window);
+        let mut produced = (Vec::new(), Vec::new());
+        let (session, panel_state, stats) = (&self.session, &mut self.panel, &self.stats);
+        let mut output = gfx.egui_ctx.run_pass(raw, |ctx| {
+            produced = panel::ui(ctx, session, panel_state, stats, view);
+        });
+        // Apply egui's texture changes now (a skipped frame must not lose them).
+        for (id, deltas) in output.textures_delta.set.drain() {
+            for delta in &deltas {
+                gfx.egui_renderer.update_texture(&gfx.device, &gfx.queue, id, delta);
+            }
+        }
+        let freed: Vec<egui::TextureId> = output.textures_delta.free.drain().collect();
+        gfx.egui_state.handle_platform_output(&gfx.window, output.platform_output);
+        let jobs = gfx.egui_ctx.tessellate(output.shapes, output.pixels_per_point);
+        let frame = match gfx.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(f) | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
+            other => {
+                // Outdated or lost: reconfigure and draw next time.
+                let _ = other;
+                gfx.surface.configure(&gfx.device, &gfx.config);
+                gfx.window.request_redraw();
+                for id in &freed {
+                    gfx.egui_renderer.free_texture(id);
+                }
+                return Ok(());
+            }
+        };
+        let target = frame.texture.create_view(&Default::default());
+        let mut encoder = gfx.device.create_command_encoder(&Default::default());
+        gfx.presenter.encode(&gfx.device, &gfx.queue, &mut encoder, &target, gfx.config.format, params);
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [gfx.config.width, gfx.config.height],
+            pixels_per_point: output.pixels_per_point,
+        };
+        let extra = gfx.egui_renderer.update_buffers(&gfx.device, &gfx.queue, &mut encoder, &jobs, &screen);
+        {
+            let mut pass = encoder
+                .begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("egui"),
+                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                        view: &target,
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
+                    })],
+                    depth_stencil_attachment: None,
+                    timestamp_writes: None,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                })
+                .forget_lifetime();
+            gfx.egui_renderer.render(&mut pass, &jobs, &screen);
+        }
+        for id in &freed {
+            gfx.egui_renderer.free_texture(id);
+        }
+        gfx.queue.submit(extra.into_iter().chain([encoder.finish()]));
+        gfx.window.pre_present_notify();
+        gfx.queue.present(frame);
+        let (actions, requests) = produced;
+        for a in &actions {
+            self.act(a);
+        }
+        for r in requests {
+            self.request(r, event_loop);
+        }
+        let (w, h) = self.view_size();
+        if let Some(b) = &mut self.bench {
+            b.frames += 1;
+            b.total += frame_start.elapsed();
+            b.ltc += Duration::from_secs_f64(self.stats.ltc_ms / 1000.0);
+            b.left -= 1;
+            if b.left == 0 {
+                let n = f64::from(b.frames);
+                println!(
+                    "polylight view: bench {} frames at {w}x{h}: {:.2} ms/frame ({:.1} fps), LTC render {:.2} ms/frame, adapter {}",
+                    b.frames,
+                    b.total.as_secs_f64() * 1000.0 / n,
+                    n / b.total.as_secs_f64(),
+                    b.ltc.as_secs_f64() * 1000.0 / n,
+                    self.stats.adapter
+                );
+                self.bench = None;
+            }
+        }
+        // Keep drawing while something is in motion; otherwise wait for input.
+        let busy = !self.script.is_empty()
+            || self.wait_frames > 0
+            || self.bench.is_some()
+            || (self.session.mode != Mode::Ltc && self.worker.running())
+            || !actions.is_empty()
+            || output.viewport_output.values().any(|v| v.repaint_delay.is_zero());
+        if busy {
+            gfx_redraw(&self.gfx);
+        }
+        if self.session.mode != Mode::Ltc && self.worker.running() {
+            event_loop.set_control_flow(ControlFlow::WaitUntil(Instant::now() + Duration::from_millis(50)));
+        } else {
+            event_loop.set_control_flow(ControlFlow::Wait);
+        }
+        Ok(())
+    }
+}
+
+/// `polylight compare`'s denominator floor: 1e-3 of the reference's mean luminance
+/// (Rec. 709 weights), at least 1e-12.
+fn reference_eps(b: &HdrImage) -> f64 {
+    let lum: f64 =
+        b.pixels.iter().map(|p| 0.2126 * f64::from(p[0]) + 0.7152 * f64::from(p[1]) + 0.0722 * f64::from(p[2])).sum();
+    (1e-3 * lum / b.pixels.len().max(1) as f64).max(1e-12)
+}
+
+/// `polylight compare`'s mean relative error: the mean over pixels and R, G, B of
+/// `|a - b| / max(|b|, eps)`.
+fn mean_relative_error(a: &HdrImage, b: &HdrImage, eps: f64) -> f64 {
+    if a.pixels.len() != b.pixels.len() || a.pixels.is_empty() {
+        return f64::NAN;
+    }
+    let sum: f64 = a
+        .pixels
+        .iter()
+        .zip(&b.pixels)
+        .map(|(pa, pb)| {
+            (0..3).map(|c| f64::from((pa[c] - pb[c]).abs()) / f64::from(pb[c].abs()).max(eps)).sum::<f64>() / 3.0
+        })
+        .sum();
+    sum / a.pixels.len() as f64
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.gfx.is_some() {
+            return;
+        }
+        match self.start(event_loop) {
+            Ok(()) => {
+                if let Some(g) = &self.gfx {
+                    g.window.request_redraw();
+                }
+            }
+            Err(e) => self.fail(event_loop, e),
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let Some(gfx) = self.gfx.as_mut() else { return };
+        let response = gfx.egui_state.on_window_event(&gfx.window, &event);
+        if response.repaint {
+            gfx.window.request_redraw();
+        }
+        let egui_mouse = gfx.egui_ctx.egui_wants_pointer_input() || gfx.egui_ctx.is_pointer_over_egui();
+        let egui_keys = gfx.egui_ctx.egui_wants_keyboard_input();
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => {
+                gfx.config.width = size.width.max(1);
+                gfx.config.height = size.height.max(1);
+                gfx.surface.configure(&gfx.device, &gfx.config);
+                self.session.view_height = f64::from(gfx.config.height);
+                gfx.window.request_redraw();
+            }
+            WindowEvent::RedrawRequested => {
+                if let Err(e) = self.redraw(event_loop) {
+                    self.fail(event_loop, e);
+                }
+            }
+            WindowEvent::ModifiersChanged(m) => {
+                self.mouse.modifiers = Modifiers { shift: m.state().shift_key(), ctrl: m.state().control_key() };
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                let before = self.session.revision;
+                self.mouse_moved(position.x, position.y);
+                if self.session.revision != before {
+                    gfx_redraw(&self.gfx);
+                }
+            }
+            WindowEvent::MouseInput { state, button, .. } => {
+                let b = match button {
+                    MouseButton::Left => Button::Left,
+                    MouseButton::Right => Button::Right,
+                    _ => return,
+                };
+                match state {
+                    ElementState::Pressed if !response.consumed && !egui_mouse => self.mouse.press(b),
+                    ElementState::Released => self.mouse_released(b),
+                    ElementState::Pressed => {}
+                }
+                gfx_redraw(&self.gfx);
+            }
+            WindowEvent::MouseWheel { delta, .. } if !response.consumed && !egui_mouse => {
+                let steps = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => f64::from(y),
+                    MouseScrollDelta::PixelDelta(p) => p.y / 40.0,
+                };
+                for a in self.mouse.scroll(steps, &self.session) {
+                    self.act(&a);
+                }
+                gfx_redraw(&self.gfx);
+            }
+            WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed && !egui_keys => {
+                let name = match &event.logical_key {
+                    Key::Named(NamedKey::Tab) => "tab".to_owned(),
+                    Key::Named(NamedKey::Escape) => "escape".to_owned(),
+                    Key::Character(c) => c.to_lowercase(),
+                    _ => return,
+                };
+                let name = if self.mouse.modifiers.ctrl { format!("ctrl+{name}") } else { name };
+                self.key(&name, event_loop);
+                gfx_redraw(&self.gfx);
+            }
+            _ => {}
+        }
+    }
+}
+
+/// The object under framebuffer pixel `(x, y)` in the last LTC render's object buffer
+/// (0 = nothing, else index + 1).
+fn object_at(key: Option<LtcKey>, objects: &[u32], x: f64, y: f64) -> Option<usize> {
+    let (_, w, h) = key?;
+    let (xi, yi) = (x.floor(), y.floor());
+    if xi < 0.0 || yi < 0.0 || xi >= f64::from(w) || yi >= f64::from(h) {
+        return None;
+    }
+    let id = *objects.get(xi as usize + yi as usize * w as usize)?;
+    id.checked_sub(1).map(|i| i as usize)
+}
+
+fn gfx_redraw(gfx: &Option<Gfx>) {
+    if let Some(g) = gfx {
+        g.window.request_redraw();
+    }
+}

@@ -1,0 +1,292 @@
+//! [`Presenter`]: the view's last pass. Holds the LTC and reference radiance as textures and
+//! draws the selected mode, tonemapped exactly like `polylight_render::image_out`'s PNGs
+//! (`shaders/present.wgsl`), into the window or into an offscreen target for screenshots.
+
+use polylight_render::HdrImage;
+use std::collections::HashMap;
+
+/// The radiance textures' format: full f32, as the renderers produce.
+const RADIANCE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+/// Screenshot target: 8-bit, no sRGB store, so the shader's OETF writes the PNG's bytes.
+const SHOT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// WGSL `Params`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct PresentParams {
+    /// 0 LTC, 1 reference, 2 difference.
+    pub mode: u32,
+    /// 1 to apply the sRGB OETF in the shader (non-sRGB targets).
+    pub apply_oetf: u32,
+    /// `2^exposure_ev`.
+    pub exposure: f32,
+    /// Relative error at the top of the heat map.
+    pub heat_max: f32,
+    /// Denominator floor of the relative error.
+    pub eps: f32,
+    /// Padding to 32 bytes.
+    pub pad: [f32; 3],
+}
+
+/// The present pass and its inputs.
+pub struct Presenter {
+    layout: wgpu::BindGroupLayout,
+    pipeline_layout: wgpu::PipelineLayout,
+    module: wgpu::ShaderModule,
+    pipelines: HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>,
+    params: wgpu::Buffer,
+    textures: Option<Textures>,
+}
+
+struct Textures {
+    width: u32,
+    height: u32,
+    ltc: wgpu::Texture,
+    reference: wgpu::Texture,
+    group: wgpu::BindGroup,
+}
+
+impl Presenter {
+    /// Compiles the shader (pipelines are made per target format on first use).
+    #[must_use]
+    pub fn new(device: &wgpu::Device) -> Self {
+        let tex = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+            count: None,
+        };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("present"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+                tex(1),
+                tex(2),
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("present"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("present.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../shaders/present.wgsl").into()),
+        });
+        let params = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("present params"),
+            size: std::mem::size_of::<PresentParams>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Self { layout, pipeline_layout, module, pipelines: HashMap::new(), params, textures: None }
+    }
+
+    /// The size of the radiance textures, if any were uploaded.
+    #[must_use]
+    pub fn size(&self) -> Option<(u32, u32)> {
+        self.textures.as_ref().map(|t| (t.width, t.height))
+    }
+
+    fn textures(&mut self, device: &wgpu::Device, width: u32, height: u32) -> &Textures {
+        if self.size() != Some((width, height)) {
+            let make = |label| {
+                device.create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: RADIANCE_FORMAT,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                    view_formats: &[],
+                })
+            };
+            let (ltc, reference) = (make("ltc radiance"), make("reference radiance"));
+            let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("present"),
+                layout: &self.layout,
+                entries: &[
+                    wgpu::BindGroupEntry { binding: 0, resource: self.params.as_entire_binding() },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::TextureView(&ltc.create_view(&Default::default())),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: wgpu::BindingResource::TextureView(&reference.create_view(&Default::default())),
+                    },
+                ],
+            });
+            self.textures = Some(Textures { width, height, ltc, reference, group });
+        }
+        self.textures.as_ref().expect("just made")
+    }
+
+    /// Uploads the LTC radiance (resizing both textures to its size; the reference is then
+    /// black until uploaded again).
+    pub fn upload_ltc(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, image: &HdrImage) {
+        let t = self.textures(device, image.width, image.height);
+        write(queue, &t.ltc, image);
+    }
+
+    /// Uploads the reference radiance; ignored when its size is not the LTC image's (a
+    /// reference of a window size since left behind).
+    pub fn upload_reference(&mut self, queue: &wgpu::Queue, image: &HdrImage) {
+        if let Some(t) = &self.textures
+            && (t.width, t.height) == (image.width, image.height)
+        {
+            write(queue, &t.reference, image);
+        }
+    }
+
+    fn pipeline(&mut self, device: &wgpu::Device, format: wgpu::TextureFormat) -> &wgpu::RenderPipeline {
+        self.pipelines.entry(format).or_insert_with(|| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("present"),
+                layout: Some(&self.pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &self.module,
+                    entry_point: Some("vs_fullscreen"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: Default::default(),
+                depth_stencil: None,
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &self.module,
+                    entry_point: Some("fs_present"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(format.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        })
+    }
+
+    /// Records the present pass into `target` (of `format`), clearing it first. Nothing is
+    /// drawn (black) before the first upload.
+    pub fn encode(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        format: wgpu::TextureFormat,
+        params: PresentParams,
+    ) {
+        let params = PresentParams { apply_oetf: u32::from(!format.is_srgb()), ..params };
+        queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
+        self.pipeline(device, format);
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("present"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        if let Some(t) = &self.textures {
+            pass.set_pipeline(&self.pipelines[&format]);
+            pass.set_bind_group(0, &t.group, &[]);
+            pass.draw(0..3, 0..1);
+        }
+    }
+
+    /// Draws the view offscreen at the radiance size and reads it back: 8-bit sRGB RGB,
+    /// row-major from the top-left (the bytes of the screenshot PNG).
+    pub fn screenshot(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        params: PresentParams,
+    ) -> Result<(u32, u32, Vec<u8>), String> {
+        let (width, height) = self.size().ok_or("nothing has been rendered yet")?;
+        let target = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("screenshot"),
+            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: SHOT_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("screenshot readback"),
+            size: u64::from(row) * u64::from(height),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut encoder = device.create_command_encoder(&Default::default());
+        self.encode(device, queue, &mut encoder, &target.create_view(&Default::default()), SHOT_FORMAT, params);
+        encoder.copy_texture_to_buffer(
+            target.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(row),
+                    rows_per_image: Some(height),
+                },
+            },
+            wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        );
+        queue.submit([encoder.finish()]);
+        let slice = buffer.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            // The receiver waits below; a failed send only means it gave up.
+            let _ = tx.send(r);
+        });
+        device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| e.to_string())?;
+        rx.recv().map_err(|e| e.to_string())?.map_err(|e| e.to_string())?;
+        let mapped = slice.get_mapped_range().map_err(|e| e.to_string())?;
+        let mut rgb = Vec::with_capacity(width as usize * height as usize * 3);
+        for y in 0..height as usize {
+            let start = y * row as usize;
+            for px in mapped[start..start + width as usize * 4].chunks_exact(4) {
+                rgb.extend_from_slice(&px[..3]);
+            }
+        }
+        drop(mapped);
+        buffer.unmap();
+        Ok((width, height, rgb))
+    }
+}
+
+/// Writes `image` (RGB f32) into an Rgba32Float texture of its size.
+fn write(queue: &wgpu::Queue, texture: &wgpu::Texture, image: &HdrImage) {
+    let texels: Vec<[f32; 4]> = image.pixels.iter().map(|p| [p[0], p[1], p[2], 1.0]).collect();
+    queue.write_texture(
+        texture.as_image_copy(),
+        bytemuck::cast_slice(&texels),
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(image.width * 16),
+            rows_per_image: Some(image.height),
+        },
+        wgpu::Extent3d { width: image.width, height: image.height, depth_or_array_layers: 1 },
+    );
+}
