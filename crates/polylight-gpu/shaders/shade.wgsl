@@ -102,20 +102,18 @@ fn edge_z_from(a: vec3<f32>, e: vec3<f32>) -> f32 {
 // frame, scaled; its image under M^-1) and small offsets r, so edge vectors r_j - r_i keep the
 // light's shape exact to f32 rounding of its size, not its distance.
 //
-// The clipping runs as three flat loops over one scratch array (one copy of each clip step and
-// of the edge integral in the compiled shader: SIMD rasterisers such as llvmpipe execute every
-// branch with lanes masked, so code size is time): (1) the light clipped to the horizon, (2)
-// that contour through M^-1 clipped again, (3) both contour integrals.
-
-// Sutherland-Hodgman of an n-gon against one plane gives at most 1.5 n points: each of the c
-// crossed edges has an outside end, an outside vertex ends at most 2 of them, so the output
-// (inside vertices + crossings) is at most n - c/2 + c <= 1.5 n. Horizon: n <= 16 -> 24;
-// then M^-1 and the second clip: 1.5 x 24 = 36 (polylight's CONTOUR_CAPACITY is 40).
-const HORIZON_CAPACITY: u32 = 24u;
-const SPECULAR_CAPACITY: u32 = 36u;
-// Horizon-clipped offsets at [0, m), the M^-1 clipped offsets at [HORIZON_CAPACITY, +q).
-// Module scope: zero-initialised once per invocation, not once per light.
-var<private> contour: array<vec3<f32>, 60>;
+// Clipping without point lists. Sutherland-Hodgman against one plane through the origin gives
+// the polygon's edges cut to the half-space, joined by closing segments that all lie on the line
+// where the polygon's plane meets the clip plane (polylight::polygon::clip_to_upper_hemisphere
+// explains why extra pieces cancel). The edge integral is additive along a line (collinear
+// points project to one great circle), so the closing chain from each exit x to the next entry
+// y equals the star [x -> o] + [o -> y] through any point o of that line; o is the first
+// crossing met, so for a convex light (one exit, one entry) one star term is [o -> o] = 0 and
+// the other is exactly Sutherland-Hodgman's closing edge. Each contour is then a sum of
+// independent pieces: one loop with one copy of each piece's integral and no point arrays.
+// (Measured on llvmpipe: a version with the clipped points compacted into function arrays was
+// 1.5x slower than the nested streaming clippers it replaced, per-lane array indices being
+// scatters and gathers there; this one is 1.2-1.4x faster than them.)
 
 // The point where edge a -> b (offsets from `base`) crosses z = 0, with z set to exactly 0
 // (polylight::polygon::clip_to_upper_hemisphere, computed from a's side as there).
@@ -127,104 +125,131 @@ fn crossing(base: vec3<f32>, a: vec3<f32>, b: vec3<f32>) -> vec3<f32> {
     return p;
 }
 
+// (diffuse, specular) contour sums of a light that neither clip cuts, signed as wound: the same
+// edges as the clipping path below, from the same base + offset form, without its selects.
+fn unclipped_integrals(
+    i: u32,
+    count: u32,
+    base: vec3<f32>,
+    inv: f32,
+    t1: vec3<f32>,
+    t2: vec3<f32>,
+    n: vec3<f32>,
+    m_inv: vec4<f32>,
+) -> vec2<f32> {
+    let local = mat3x3<f32>(t1.x, t2.x, n.x, t1.y, t2.y, n.y, t1.z, t2.z, n.z) * inv;
+    let specular_base = apply_m_inv(m_inv, base);
+    var sum = vec2<f32>(0.0);
+    var o = local * lights[i].offsets[0].xyz;
+    for (var k = 0u; k < count; k++) {
+        let next = local * lights[i].offsets[(k + 1u) % count].xyz;
+        let e = next - o;
+        sum += vec2<f32>(
+            edge_z_from(base + o, e),
+            edge_z_from(specular_base + apply_m_inv(m_inv, o), apply_m_inv(m_inv, e)),
+        );
+        o = next;
+    }
+    return sum;
+}
+
 // (diffuse form factor, LTC specular integral) of light `i` at `p` in the frame (t1, t2, n):
 // polylight::polygon::form_factor and transformed_form_factor(.., clip_horizon_first = true)
-// (Heitz et al. 2016, eq. 11 on the clipped contours).
+// (Heitz et al. 2016, eq. 11, on the contour clipped to the horizon, then through M^-1 and
+// clipped again). No early return: one exit, so the light loop has no divergent exit.
 fn integrate_light(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<f32>, m_inv: vec4<f32>) -> vec2<f32> {
     let count = min(lights[i].vertex_count, 16u);
     let two_sided = lights[i].two_sided != 0u;
     let centroid = lights[i].centroid;
     let normal = lights[i].normal;
-    // One-sided and seen from behind or edge-on: exactly 0 (shade_point).
-    if !two_sided && dot(p - (centroid + lights[i].offsets[0].xyz), normal) <= 0.0 {
-        return vec2<f32>(0.0);
-    }
-    // The light's plane through the point, or its back: 0 (transformed_form_factor).
     let side = dot(p - centroid, normal);
-    if side == 0.0 || (!two_sided && side < 0.0) {
-        return vec2<f32>(0.0);
-    }
+    // One-sided and seen from behind or edge-on: exactly 0 (shade_point). The light's plane
+    // through the point, or its back: 0 (transformed_form_factor).
+    var lit = two_sided || dot(p - (centroid + lights[i].offsets[0].xyz), normal) > 0.0;
+    lit = lit && side != 0.0 && (two_sided || side > 0.0);
     // Local coordinates; the largest coordinate rescales the polygon (every integral is
     // scale invariant) so squares of tiny or huge lights stay in range, as Polygon does.
     let c = centroid - p;
     let c_local = vec3<f32>(dot(c, t1), dot(c, t2), dot(c, n));
     var largest = 0.0;
     var above = false;
+    var lowest = 1.0;
     for (var k = 0u; k < count; k++) {
         let o = lights[i].offsets[k].xyz;
         let v = c_local + vec3<f32>(dot(o, t1), dot(o, t2), dot(o, n));
         largest = max(largest, max(abs(v.x), max(abs(v.y), abs(v.z))));
         above = above || v.z > 0.0;
+        lowest = min(lowest, min(v.z, apply_m_inv(m_inv, v).z));
     }
     // Entirely below the horizon: exactly 0 (shade_point).
-    if !above || !(largest > 0.0) {
-        return vec2<f32>(0.0);
-    }
-    let inv = 1.0 / largest;
+    lit = lit && above && largest > 0.0;
+    var result = vec2<f32>(0.0);
     // Seen from the origin, a light lit from its front is counter-clockwise: flip it.
     let orientation = select(1.0, -1.0, side > 0.0);
-    let local = mat3x3<f32>(t1.x, t2.x, n.x, t1.y, t2.y, n.y, t1.z, t2.z, n.z) * inv;
-    let base = c_local * inv;
-
-    // (1) Horizon clip of the light (polylight::polygon::clip_to_upper_hemisphere).
-    var m = 0u;
-    let first = local * lights[i].offsets[0].xyz;
-    var a = first;
-    for (var k = 0u; k < count; k++) {
-        let next = k + 1u;
-        let b = select(local * lights[i].offsets[min(next, 15u)].xyz, first, next == count);
-        let a_in = base.z + a.z >= 0.0;
-        if a_in {
-            contour[min(m, HORIZON_CAPACITY - 1u)] = a;
-            m += 1u;
+    let inv = 1.0 / largest;
+    if lit && lowest >= 0.0 {
+        // Neither clip cuts anything (the usual case): both contours are the polygon itself.
+        let sums = unclipped_integrals(i, count, c_local * inv, inv, t1, t2, n, m_inv);
+        result = max(orientation * sums, vec2<f32>(0.0));
+    } else if lit {
+        let local = mat3x3<f32>(t1.x, t2.x, n.x, t1.y, t2.y, n.y, t1.z, t2.z, n.z) * inv;
+        let base = c_local * inv;
+        let specular_base = apply_m_inv(m_inv, base);
+        // Horizon-clipped point count (Sutherland-Hodgman's), for the 3-point rule.
+        var points = 0u;
+        var o = vec3<f32>(0.0);
+        var o_found = false;
+        var o2 = vec3<f32>(0.0);
+        var o2_found = false;
+        var sums = vec2<f32>(0.0);
+        // Piece 2k: edge k cut to the horizon; piece 2k + 1: its star term, if it crosses.
+        for (var j = 0u; j < 2u * count; j++) {
+            let k = j >> 1u;
+            let star = (j & 1u) == 1u;
+            let a = local * lights[i].offsets[k].xyz;
+            let b = local * lights[i].offsets[select(k + 1u, 0u, k + 1u == count)].xyz;
+            let a_in = base.z + a.z >= 0.0;
+            let b_in = base.z + b.z >= 0.0;
+            let crosses = a_in != b_in;
+            let x = crossing(base, a, b);
+            if star {
+                points += u32(a_in) + u32(crosses);
+                if crosses && !o_found {
+                    o = x;
+                    o_found = true;
+                }
+            }
+            // The piece r0 -> r1 in the horizon stage and whether it exists.
+            let r0 = select(select(x, a, a_in), select(x, o, b_in), star);
+            let r1 = select(select(x, b, b_in), select(o, x, b_in), star);
+            let on = select(a_in || b_in, crosses, star);
+            // Through M^-1, cut to z >= 0, plus its own star term through o2.
+            let s0 = apply_m_inv(m_inv, r0);
+            let s1 = apply_m_inv(m_inv, r1);
+            let s0_in = specular_base.z + s0.z >= 0.0;
+            let s1_in = specular_base.z + s1.z >= 0.0;
+            let s_crosses = on && s0_in != s1_in;
+            let y = crossing(specular_base, s0, s1);
+            if s_crosses && !o2_found {
+                o2 = y;
+                o2_found = true;
+            }
+            let u0 = select(y, s0, s0_in);
+            let u1 = select(y, s1, s1_in);
+            let w0 = select(y, o2, s1_in);
+            let w1 = select(o2, y, s1_in);
+            let diffuse = edge_z_from(base + r0, r1 - r0);
+            let cut = edge_z_from(specular_base + u0, u1 - u0);
+            let closing = edge_z_from(specular_base + w0, w1 - w0);
+            sums += vec2<f32>(
+                select(0.0, diffuse, on),
+                select(0.0, cut, on && (s0_in || s1_in)) + select(0.0, closing, s_crosses),
+            );
         }
-        if a_in != (base.z + b.z >= 0.0) {
-            contour[min(m, HORIZON_CAPACITY - 1u)] = crossing(base, a, b);
-            m += 1u;
-        }
-        a = b;
+        // Fewer than 3 horizon points: no area, 0 (transformed_form_factor).
+        result = select(vec2<f32>(0.0), max(orientation * sums, vec2<f32>(0.0)), points >= 3u);
     }
-    m = min(m, HORIZON_CAPACITY);
-
-    // (2) The horizon-clipped contour through M^-1, clipped to z >= 0 again.
-    let specular_base = apply_m_inv(m_inv, base);
-    var q = 0u;
-    let s_first = apply_m_inv(m_inv, contour[0]);
-    var sa = s_first;
-    for (var j = 0u; j < m; j++) {
-        let next = j + 1u;
-        let sb = select(apply_m_inv(m_inv, contour[min(next, HORIZON_CAPACITY - 1u)]), s_first, next == m);
-        let a_in = specular_base.z + sa.z >= 0.0;
-        if a_in {
-            contour[HORIZON_CAPACITY + min(q, SPECULAR_CAPACITY - 1u)] = sa;
-            q += 1u;
-        }
-        if a_in != (specular_base.z + sb.z >= 0.0) {
-            contour[HORIZON_CAPACITY + min(q, SPECULAR_CAPACITY - 1u)] = crossing(specular_base, sa, sb);
-            q += 1u;
-        }
-        sa = sb;
-    }
-    q = min(q, SPECULAR_CAPACITY);
-
-    // (3) Both closed contours' edge sums in one loop: edges 0..m of the diffuse contour, then
-    // 0..q of the specular one (edge_z_from on base + offset, as in every stage above).
-    var sums = vec2<f32>(0.0);
-    for (var j = 0u; j < m + q; j++) {
-        let specular = j >= m;
-        let start = select(0u, HORIZON_CAPACITY, specular);
-        let len = select(m, q, specular);
-        let k = select(j, j - m, specular);
-        let next = select(k + 1u, 0u, k + 1u == len);
-        let r = contour[start + k];
-        let e = contour[start + next] - r;
-        let z = edge_z_from(select(base, specular_base, specular) + r, e);
-        sums += select(vec2<f32>(z, 0.0), vec2<f32>(0.0, z), specular);
-    }
-    // Fewer than 3 points: no area, 0 (transformed_form_factor); no horizon contour, no specular.
-    let diffuse = select(0.0, max(orientation * sums.x, 0.0), m >= 3u);
-    let specular = select(0.0, max(orientation * sums.y, 0.0), m >= 3u && q >= 3u);
-    return vec2<f32>(diffuse, specular);
+    return result;
 }
 
 // glam's DVec3::any_orthonormal_vector (Duff et al., "Building an Orthonormal Basis,

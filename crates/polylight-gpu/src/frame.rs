@@ -174,7 +174,7 @@ impl<'r> GpuFrame<'r> {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            if let Some((buffer, count)) = &self.vertex_buffer.as_ref().filter(|_| std::env::var("NOVIS").is_err()) {
+            if let Some((buffer, count)) = &self.vertex_buffer {
                 pass.set_pipeline(&self.renderer.visibility_pipeline);
                 pass.set_bind_group(0, &self.visibility_group, &[]);
                 pass.set_vertex_buffer(0, buffer.slice(..));

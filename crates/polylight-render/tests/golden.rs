@@ -13,7 +13,10 @@
 //!   one image against a rounding residue in the other would otherwise count.
 //! - At most [`MAX_OUTLIER_FRACTION`] of the pixels may exceed that: a pixel centre within an
 //!   ulp of a silhouette can flip object when the camera's f64 set-up (`tan`, which libm rounds
-//!   per platform) moves by an ulp. A changed renderer moves far more pixels than that.
+//!   per platform) moves by an ulp. A changed renderer moves far more pixels than that. (Seen
+//!   once, between two commits of the scene code: 145 pixels of `grazing`, on the far floor near
+//!   the foot of its panel, moved by up to 1.9% while the rest stayed within 1e-4; the goldens
+//!   were re-blessed then.)
 
 use exr::prelude::*;
 use polylight_render::{HdrImage, Scene, render_cpu, write_image};
