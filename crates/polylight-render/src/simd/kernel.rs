@@ -40,7 +40,14 @@ pub fn shade_gbuffer(
         let rgb = shade_chunk(p, n, material, tables, lights);
         let finite = (rgb[0].is_finite() & rgb[1].is_finite() & rgb[2].is_finite()).to_bitmask();
         let rgb = rgb.map(Lanes::to_array);
-        for (l, pixel) in out[start..len.min(start + LANES)].iter_mut().enumerate() {
+        let pixels = &mut out[start..len.min(start + LANES)];
+        if finite == (1 << LANES) - 1 && pixels.len() == LANES {
+            // The common case: a whole chunk of finite pixels, interleaved without branches.
+            let interleaved: [f32; 3 * LANES] = std::array::from_fn(|i| rgb[i % 3][i / 3]);
+            pixels.as_flattened_mut().copy_from_slice(&interleaved);
+            continue;
+        }
+        for (l, pixel) in pixels.iter_mut().enumerate() {
             if finite & (1 << l) != 0 {
                 *pixel = [rgb[0][l], rgb[1][l], rgb[2][l]];
             } else {
@@ -108,7 +115,7 @@ pub fn shade_chunk(
         // A one-sided light lights its normal's side only; a point in the light's plane sees
         // none of it (both exactly 0 in the scalar path).
         let side_ok = if light.two_sided { side.simd_ne(zero) } else { side.simd_gt(zero) };
-        let mut lanes = valid & side_ok;
+        let lanes = valid & side_ok;
         if lanes.none() {
             continue;
         }
@@ -119,27 +126,15 @@ pub fn shade_chunk(
             let w = V3::splat(vertices[k]);
             V3 { x: t1.dot(w) - p_local.x, y: t2.dot(w) - p_local.y, z: n.dot(w) - p_local.z }
         };
-        let (mut any_above, mut all_in) = (NONE, ALL);
-        for w in vertices {
-            let z = n.dot(V3::splat(*w)) - p_local.z;
-            any_above |= z.simd_gt(zero);
-            all_in &= z.simd_ge(zero);
-        }
-        // Entirely below the horizon: exactly 0, as in the scalar path.
-        lanes &= any_above;
-        if lanes.none() {
-            continue;
-        }
-        let count = vertices.len();
-        let (diffuse, specular) = if (all_in | not(lanes)).all() {
-            match count {
-                3 => above_horizon_n::<3>(local, entry.m_inv, lanes),
-                4 => above_horizon_n::<4>(local, entry.m_inv, lanes),
-                _ => above_horizon(count, local, entry.m_inv, lanes),
-            }
-        } else {
-            crossing_horizon(count, local, entry.m_inv)
+        let m_inv = entry.m_inv;
+        let integrals = match vertices.len() {
+            3 => integrals_n::<3>(&local, m_inv, lanes),
+            4 => integrals_n::<4>(&local, m_inv, lanes),
+            5 => integrals_n::<5>(&local, m_inv, lanes),
+            6 => integrals_n::<6>(&local, m_inv, lanes),
+            count => integrals(count, local, m_inv, lanes),
         };
+        let Some((lanes, diffuse, specular)) = integrals else { continue };
         // Seen from its front (side > 0) a light is counter-clockwise from the origin: flip it.
         let orientation = side.simd_gt(zero).select(-Lanes::ONE, Lanes::ONE);
         let diffuse = lanes.select((orientation * diffuse).max(zero), zero);
@@ -150,6 +145,57 @@ pub fn shade_chunk(
         }
     }
     rgb
+}
+
+/// Both integrals of a `count`-gon (vertex `k` is `local(k)`) in `lanes`, and the lanes that
+/// see some of it above the horizon (`None` when none does: exactly 0, as in the scalar path).
+#[inline(always)]
+fn integrals(
+    count: usize,
+    local: impl Fn(usize) -> V3,
+    m_inv: [Lanes; 4],
+    lanes: Lanes,
+) -> Option<(Lanes, Lanes, Lanes)> {
+    let zero = Lanes::ZERO;
+    let (mut any_above, mut all_in) = (NONE, ALL);
+    for k in 0..count {
+        let z = local(k).z;
+        any_above |= z.simd_gt(zero);
+        all_in &= z.simd_ge(zero);
+    }
+    let lanes = lanes & any_above;
+    if lanes.none() {
+        return None;
+    }
+    let (diffuse, specular) = if (all_in | not(lanes)).all() {
+        above_horizon(count, local, m_inv, lanes)
+    } else {
+        crossing_horizon(count, local, m_inv)
+    };
+    Some((lanes, diffuse, specular))
+}
+
+/// [`integrals`] for an `N`-gon known at compile time: each vertex computed once.
+#[inline(always)]
+fn integrals_n<const N: usize>(
+    local: impl Fn(usize) -> V3,
+    m_inv: [Lanes; 4],
+    lanes: Lanes,
+) -> Option<(Lanes, Lanes, Lanes)> {
+    let zero = Lanes::ZERO;
+    let vertices: [V3; N] = std::array::from_fn(&local);
+    let any_above = vertices.iter().fold(NONE, |m, v| m | v.z.simd_gt(zero));
+    let all_in = vertices.iter().fold(ALL, |m, v| m & v.z.simd_ge(zero));
+    let lanes = lanes & any_above;
+    if lanes.none() {
+        return None;
+    }
+    let (diffuse, specular) = if (all_in | not(lanes)).all() {
+        above_horizon_n(vertices, m_inv, lanes)
+    } else {
+        crossing_horizon(N, |k| vertices[k], m_inv)
+    };
+    Some((lanes, diffuse, specular))
 }
 
 /// Both integrals of a `count`-gon (vertex `k` is `local(k)`) entirely above the horizon in
@@ -188,13 +234,12 @@ fn above_horizon(count: usize, local: impl Fn(usize) -> V3, m_inv: [Lanes; 4], l
     (diffuse, specular)
 }
 
-/// [`above_horizon`] for an `N`-gon known at compile time: each vertex's unit direction and
+/// [`above_horizon`] for an `N`-gon known at compile time (its vertices given): each vertex's unit direction and
 /// unit image computed once into arrays, then the edges summed, so the compiler can keep the
 /// vertex pass and the edge pass free of each other's registers.
 #[inline(always)]
-fn above_horizon_n<const N: usize>(local: impl Fn(usize) -> V3, m_inv: [Lanes; 4], lanes: Lanes) -> (Lanes, Lanes) {
+fn above_horizon_n<const N: usize>(vertices: [V3; N], m_inv: [Lanes; 4], lanes: Lanes) -> (Lanes, Lanes) {
     let ltc = LtcClipSum::new(m_inv);
-    let vertices: [V3; N] = std::array::from_fn(&local);
     let images: [V3; N] = std::array::from_fn(|k| ltc.transform(vertices[k]));
     let image_in = images.iter().fold(ALL, |m, v| m & v.z.simd_ge(Lanes::ZERO));
     let units: [V3; N] = std::array::from_fn(|k| vertices[k].normalize_or_zero());

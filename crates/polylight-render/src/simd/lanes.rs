@@ -2,11 +2,11 @@
 
 /// The kernel's lane types: four lanes where the target has 128-bit vectors only (baseline
 /// x86-64), eight with AVX. Eight lanes on SSE2 are two registers per value, and the kernel's
-/// working set (frame, `M^-1`, vertex pairs) then no longer fits the 16 registers: most of
-/// the time went to spills.
+/// working set (frame, `M^-1`, vertex pairs) then overflows the 16 registers: with eight
+/// lanes a sixth of the instructions were spills to the stack (callgrind).
 #[cfg(target_feature = "avx")]
 mod width {
-    pub use wide::{Lanes, i32x8 as IntLanes, u32x8 as UintLanes};
+    pub use wide::{f32x8 as Lanes, i32x8 as IntLanes, u32x8 as UintLanes};
     /// Lanes per kernel step.
     pub const LANES: usize = 8;
     /// Lane-wise `i as f32`.
