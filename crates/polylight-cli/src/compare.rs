@@ -2,10 +2,10 @@
 //! reference), with an optional pass/fail threshold.
 
 mod heatmap;
-pub(crate) mod image_file;
 mod stats;
 
 use anyhow::{Result, bail};
+use polylight_render::image_in::read_linear_image;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -82,8 +82,8 @@ fn default_heatmap(a: &Path, b: &Path) -> PathBuf {
 }
 
 pub fn run(args: &CompareArgs) -> Result<ExitCode> {
-    let a = image_file::read(&args.a)?;
-    let b = image_file::read(&args.b)?;
+    let a = read_linear_image(&args.a)?;
+    let b = read_linear_image(&args.b)?;
     if (a.width, a.height) != (b.width, b.height) {
         bail!(
             "the images differ in size: A ({}) is {}x{}, B ({}) is {}x{}",

@@ -1,11 +1,12 @@
 //! `polylight prefilter`: a light's texture (PNG or EXR) prefiltered into the blurred levels
 //! the textured-light lookup reads (Heitz et al. 2016, section 5.2), written as one `.pltex`
-//! file; and the image loading `polylight eval` shares.
+//! file. Images are read by `polylight_render::image_in` (as scene files' and `polylight eval`'s
+//! textures are).
 
-use crate::compare::image_file;
 use anyhow::{Context, Result};
-use polylight::texture::{LinearImage, PrefilteredTexture};
-use std::path::{Path, PathBuf};
+use polylight::texture::PrefilteredTexture;
+use polylight_render::image_in::read_texture_image;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `polylight prefilter`.
@@ -31,7 +32,7 @@ pub struct PrefilterArgs {
 }
 
 pub fn run(args: &PrefilterArgs) -> Result<ExitCode> {
-    let image = load_image(&args.image)?;
+    let image = read_texture_image(&args.image)?;
     let levels = args.levels.unwrap_or_else(|| PrefilteredTexture::default_levels(image.width(), image.height()));
     let texture = PrefilteredTexture::with_levels(&image, levels).context("--levels")?;
     let out = args.out.clone().unwrap_or_else(|| args.image.with_extension("pltex"));
@@ -46,12 +47,4 @@ pub fn run(args: &PrefilterArgs) -> Result<ExitCode> {
         texture.levels()[0].height()
     );
     Ok(ExitCode::SUCCESS)
-}
-
-/// Reads a light texture: PNG (sRGB-encoded, decoded to linear) or EXR (linear), with every
-/// colour finite and non-negative. Errors name the file.
-pub fn load_image(path: &Path) -> Result<LinearImage> {
-    let decoded = image_file::read(path)?;
-    let texels = decoded.rgb.iter().map(|p| p.map(|c| c as f32)).collect();
-    LinearImage::new(decoded.width, decoded.height, texels).with_context(|| format!("reading {}", path.display()))
 }

@@ -80,7 +80,7 @@ pub fn run(args: &ReferenceArgs) -> Result<ExitCode> {
         args.spp,
         if args.shadows { " with shadows" } else { ", no shadows" },
         elapsed.as_secs_f64(),
-        scene.lights.len(),
+        scene.lights.len() + scene.shape_lights.len(),
         scene.objects.len()
     );
     eprintln!(

@@ -91,7 +91,7 @@ fn report(args: &RenderArgs, scene: &Scene, device: &str, elapsed: std::time::Du
         args.width,
         args.height,
         elapsed.as_secs_f64() * 1e3,
-        scene.lights.len(),
+        scene.lights.len() + scene.shape_lights.len(),
         scene.objects.len()
     );
     if non_finite_pixels > 0 {

@@ -38,7 +38,8 @@ impl TextureCache {
 }
 
 fn load(path: &str) -> Result<Arc<LoadedTexture>, String> {
-    let image = crate::prefilter::load_image(Path::new(path)).map_err(|e| format!("field `texture`: {e:#}"))?;
+    let image =
+        polylight_render::image_in::read_texture_image(Path::new(path)).map_err(|e| format!("field `texture`: {e}"))?;
     let prefiltered = PrefilteredTexture::new(&image);
     let image = TextureImage::new(image.width(), image.height(), image.texels().to_vec())
         .map_err(|e| format!("field `texture`: {path}: {e}"))?;

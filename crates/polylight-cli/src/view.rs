@@ -48,6 +48,8 @@ pub fn run(args: &ViewArgs) -> Result<ExitCode> {
         None => PathBuf::from("default_edited.toml"),
     });
     options.screenshot_path = args.screenshot_to.clone();
+    // Texture paths in the scene are relative to its folder: saving elsewhere rewrites them.
+    options.scene_dir = args.scene.as_ref().map(|p| p.parent().unwrap_or(std::path::Path::new(".")).to_path_buf());
     polylight_viewer::run(options)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -159,3 +159,52 @@ fn bad_textures_are_errors_naming_the_field() {
     // The good line is still answered.
     assert_eq!(rgb(&a[5], "diffuse").len(), 3);
 }
+
+/// An EXR whose colour is in a layer named `Beauty` with lower-case channels `r`, `g`, `b`, `a`
+/// (so its channels read `Beauty.r`...), which the one image loader accepts.
+fn write_layered_lower_case_exr(path: &Path, w: usize, h: usize, rgb: &[[f32; 3]]) {
+    use exr::prelude::*;
+    let plane = |c: usize| FlatSamples::F32(rgb.iter().map(|v| v[c]).collect());
+    let channels = vec![
+        AnyChannel::new("r", plane(0)),
+        AnyChannel::new("g", plane(1)),
+        AnyChannel::new("b", plane(2)),
+        AnyChannel::new("a", FlatSamples::F32(vec![1.0; w * h])),
+    ];
+    let layer = Layer::new(
+        (w, h),
+        LayerAttributes::named("Beauty"),
+        Encoding::FAST_LOSSLESS,
+        AnyChannels::sort(SmallVec::from_vec(channels)),
+    );
+    Image::from_layer(layer).write().to_file(path).expect("write EXR");
+}
+
+#[test]
+fn a_layered_lower_case_exr_loads_the_same_in_prefilter_eval_and_scenes() {
+    let dir = tempfile::tempdir().unwrap();
+    let (w, h) = (3, 2);
+    let texels: Vec<[f32; 3]> = (0..w * h).map(|i| [i as f32 * 0.25, 1.0 - i as f32 * 0.125, 2.0]).collect();
+    write_layered_lower_case_exr(&dir.path().join("layered.exr"), w, h, &texels);
+    exr::prelude::write_rgb_file(dir.path().join("plain.exr"), w, h, |x, y| {
+        let t = texels[x + y * w];
+        (t[0], t[1], t[2])
+    })
+    .expect("EXR");
+
+    // `polylight prefilter` and the scene loader (polylight_render) read the same image.
+    let out = polylight(&["prefilter", "layered.exr"], "", dir.path());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let prefiltered = PrefilteredTexture::read(&dir.path().join("layered.pltex")).unwrap();
+    let scene = polylight_render::LightTexture::load("layered.exr", dir.path()).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(*scene.texture, prefiltered);
+    assert_eq!(scene.unfiltered(), (w, h, texels));
+
+    // `polylight eval` answers the same for it as for the plain `R`, `G`, `B` file.
+    let input = [query(Some("layered.exr")), query(Some("plain.exr"))].map(|q| format!("{q}\n")).concat();
+    let out = polylight(&["eval"], &input, dir.path());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let lines: Vec<String> = String::from_utf8_lossy(&out.stdout).lines().map(String::from).collect();
+    assert_eq!(lines.len(), 2);
+    assert_eq!(lines[0].replace("layered.exr", "plain.exr"), lines[1]);
+}

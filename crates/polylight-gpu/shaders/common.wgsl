@@ -20,6 +20,15 @@ struct Frame {
     sphere_end: u32,
     // 1 when the visibility pass drew meshes into the G-buffer, else 0 (it is not drawn).
     mesh_pass: u32,
+    // Shape lights (tubes, disks, ellipses, spheres) in their own buffer (shape_lights.wgsl).
+    shape_lights: u32,
+    // Polygon lights' horizon: 0 clip exactly, 1 the sphere approximation
+    // (sphere_approximation.wgsl). Host twin: gpu_types::horizon_code.
+    horizon: u32,
+    // Shape lights are sorted by kind: tubes up to tube_end, ellipses up to ellipse_end, then
+    // spheres up to shape_lights.
+    tube_end: u32,
+    ellipse_end: u32,
     pad0: u32,
     pad1: u32,
     pad2: u32,

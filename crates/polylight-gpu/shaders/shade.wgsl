@@ -297,25 +297,51 @@ fn stage2_piece(s: Stage2, on: bool, specular_base: vec3<f32>, m_inv: vec4<f32>,
     return out;
 }
 
-// integrate_light for a convex light (same conventions and zeros), with the polygon scaled by
-// its centroid distance plus radius instead of a loop over its vertices.
-fn integrate_convex(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<f32>, m_inv: vec4<f32>) -> vec2<f32> {
-    let count = min(lights[i].vertex_count, 16u);
-    let two_sided = lights[i].two_sided != 0u;
-    let centroid = lights[i].centroid;
-    let normal = lights[i].normal;
+// A light's set-up at p in the frame (t1, t2, n), shared by integrate_convex,
+// integrate_sphere_approximation and textured_response (the fields of a Light, passed one by
+// one so that no whole Light, offsets and all, is loaded).
+struct LightSetup {
+    // false for a one-sided light seen from behind or edge-on (shade_point's zeros). The light's
+    // plane through p also gives false.
+    lit: bool,
+    // dot(p - centroid, normal): its sign orients the contour.
+    side: f32,
+    // The scale: the centroid's largest local coordinate plus the light's radius.
+    largest: f32,
+    // World offsets from the centroid to local coordinates, divided by `largest`.
+    local: mat3x3<f32>,
+    // The centroid relative to p, local, divided by `largest`; and its image under M^-1.
+    base: vec3<f32>,
+    specular_base: vec3<f32>,
+}
+
+// Every vertex is within `radius` of the centroid: the polygon scaled by 1 / largest lies in a
+// box of half-side about 1 to 2, as with the largest coordinate (integrals are scale
+// invariant), without a loop over the vertices first.
+fn light_setup(two_sided: bool, centroid: vec3<f32>, normal: vec3<f32>, first_offset: vec3<f32>, radius: f32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<f32>, m_inv: vec4<f32>) -> LightSetup {
     let side = dot(p - centroid, normal);
-    var lit = two_sided || dot(p - (centroid + lights[i].offsets[0].xyz), normal) > 0.0;
+    var lit = two_sided || dot(p - (centroid + first_offset), normal) > 0.0;
     lit = lit && side != 0.0 && (two_sided || side > 0.0);
     let c = centroid - p;
     let c_local = vec3<f32>(dot(c, t1), dot(c, t2), dot(c, n));
-    // Every vertex is within `radius` of the centroid: the scaled polygon lies in a box of
-    // half-side about 1 to 2, as with the largest coordinate (integrals are scale invariant).
-    let largest = max(abs(c_local.x), max(abs(c_local.y), abs(c_local.z))) + lights[i].radius;
+    let largest = max(abs(c_local.x), max(abs(c_local.y), abs(c_local.z))) + radius;
     let inv = 1.0 / largest;
     let local = mat3x3<f32>(t1.x, t2.x, n.x, t1.y, t2.y, n.y, t1.z, t2.z, n.z) * inv;
     let base = c_local * inv;
-    let specular_base = apply_m_inv(m_inv, base);
+    return LightSetup(lit, side, largest, local, base, apply_m_inv(m_inv, base));
+}
+
+// integrate_light for a convex light (same conventions and zeros), with the polygon scaled by
+// its centroid distance plus radius instead of a loop over its vertices (light_setup).
+fn integrate_convex(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<f32>, m_inv: vec4<f32>) -> vec2<f32> {
+    let count = min(lights[i].vertex_count, 16u);
+    let setup = light_setup(lights[i].two_sided != 0u, lights[i].centroid, lights[i].normal, lights[i].offsets[0].xyz, lights[i].radius, p, t1, t2, n, m_inv);
+    let lit = setup.lit;
+    let side = setup.side;
+    let largest = setup.largest;
+    let local = setup.local;
+    let base = setup.base;
+    let specular_base = setup.specular_base;
     var diffuse = 0.0;
     var points = 0u;
     var x1 = vec3<f32>(0.0);
@@ -391,9 +417,17 @@ fn shade(p: vec3<f32>, normal: vec3<f32>, material: Material) -> vec3<f32> {
     let entry = ltc_lookup(material.roughness, cos_v);
     let specular_albedo = material.f0 * entry.norm + (vec3<f32>(1.0) - material.f0) * entry.fresnel;
     var radiance = vec3<f32>(0.0);
+    // Shape lights (shape_lights.wgsl); with Frame.horizon = 1 polygon lights by the sphere
+    // approximation (sphere_approximation.wgsl) instead of the clipping loops below.
+    radiance += shade_shape_lights(p, t1, t2, n, entry.m_inv, material.diffuse, specular_albedo);
+    // Textured quads (texture.wgsl), always clipped (polylight::texture::shade_textured).
+    radiance += shade_textured_lights(p, t1, t2, n, entry.m_inv, material.diffuse, specular_albedo);
+    if frame.horizon != 0u {
+        radiance += shade_sphere_approximation(p, t1, t2, n, entry.m_inv, material.diffuse, specular_albedo);
+    }
     // Convex lights, then the others: one loop each, no branch in either body (see
     // cast_analytic for why), do-while form, skipped when empty.
-    if frame.convex_lights > 0u {
+    if frame.convex_lights > 0u && frame.horizon == 0u {
         var i = 0u;
         loop {
             let r = integrate_convex(i, p, t1, t2, n, entry.m_inv);
@@ -404,7 +438,7 @@ fn shade(p: vec3<f32>, normal: vec3<f32>, material: Material) -> vec3<f32> {
             }
         }
     }
-    if frame.light_count > frame.convex_lights {
+    if frame.light_count > frame.convex_lights && frame.horizon == 0u {
         var i = frame.convex_lights;
         loop {
             let r = integrate_light(i, p, t1, t2, n, entry.m_inv);

@@ -1,7 +1,8 @@
 //! [`GpuFrame`]: one scene uploaded at one image size, drawn and read back.
 
 use crate::error::GpuError;
-use crate::gpu_types::{FrameUniform, SceneData};
+use crate::gpu_types::{FrameUniform, SceneData, horizon_code_of};
+use crate::light_texture::TexturedBuffers;
 use crate::renderer::{DEPTH_FORMAT, FLOAT_TARGET, GpuRenderer, OBJECT_TARGET};
 use polylight_render::{HdrImage, Scene};
 use wgpu::util::DeviceExt;
@@ -45,6 +46,12 @@ pub struct GpuFrame {
     objects: wgpu::Buffer,
     materials: wgpu::Buffer,
     lights: wgpu::Buffer,
+    /// Tubes, disks, ellipses, spheres ([`crate::gpu_types::ShapeLightData`]).
+    shape_lights: wgpu::Buffer,
+    /// Textured quad lights and their texels (`light_texture`).
+    textured: TexturedBuffers,
+    /// How polygon lights meet the horizon (the renderer's at `prepare`, then [`Self::set_horizon`]).
+    horizon: polylight::Horizon,
     visibility_group: wgpu::BindGroup,
     shade_group: wgpu::BindGroup,
     normal_t_view: wgpu::TextureView,
@@ -76,7 +83,9 @@ impl GpuFrame {
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let data = SceneData::new(scene);
-        let uniform = FrameUniform::new(&scene.camera, width, height, &data);
+        let mut uniform = FrameUniform::new(&scene.camera, width, height, &data);
+        let horizon = renderer.horizon();
+        uniform.horizon = horizon_code_of(horizon);
         let frame_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("frame"),
             contents: bytemuck::bytes_of(&uniform),
@@ -86,6 +95,8 @@ impl GpuFrame {
         let objects = storage_buffer(device, "objects", &data.objects);
         let materials = storage_buffer(device, "materials", &data.materials);
         let lights = storage_buffer(device, "lights", &data.lights);
+        let shape_lights = storage_buffer(device, "shape lights", &data.shape_lights);
+        let textured = TexturedBuffers::new(device, scene)?;
         let vertex_buffer = (!data.vertices.is_empty()).then(|| {
             let b = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("vertices"),
@@ -125,8 +136,17 @@ impl GpuFrame {
                 wgpu::BindGroupEntry { binding: 1, resource: objects.as_entire_binding() },
             ],
         });
-        let shade_group =
-            shade_group(renderer, &frame_buffer, &objects, &materials, &lights, &normal_t_view, &object_view);
+        let shade_group = shade_group(
+            renderer,
+            &frame_buffer,
+            &objects,
+            &materials,
+            &lights,
+            &shape_lights,
+            &textured,
+            &normal_t_view,
+            &object_view,
+        );
         let padded_row =
             (width * PIXEL_BYTES).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
@@ -149,6 +169,9 @@ impl GpuFrame {
             objects,
             materials,
             lights,
+            shape_lights,
+            textured,
+            horizon,
             visibility_group,
             shade_group,
             normal_t_view,
@@ -174,12 +197,14 @@ impl GpuFrame {
         let data = SceneData::without_meshes(scene);
         let mut uniform = FrameUniform::new(&scene.camera, self.width, self.height, &data);
         uniform.mesh_pass = u32::from(self.vertex_buffer.is_some());
+        uniform.horizon = horizon_code_of(self.horizon);
         queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniform));
         queue.write_buffer(&self.objects, 0, &non_empty(&data.objects));
         let mut regroup = false;
         for (buffer, bytes, label) in [
             (&mut self.materials, non_empty(&data.materials), "materials"),
             (&mut self.lights, non_empty(&data.lights), "lights"),
+            (&mut self.shape_lights, non_empty(&data.shape_lights), "shape lights"),
         ] {
             if (bytes.len() as u64) > buffer.size() {
                 *buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -192,6 +217,7 @@ impl GpuFrame {
                 queue.write_buffer(buffer, 0, &bytes);
             }
         }
+        regroup |= self.textured.update(device, queue, scene)?;
         if regroup {
             self.shade_group = shade_group(
                 renderer,
@@ -199,11 +225,27 @@ impl GpuFrame {
                 &self.objects,
                 &self.materials,
                 &self.lights,
+                &self.shape_lights,
+                &self.textured,
                 &self.normal_t_view,
                 &self.object_view,
             );
         }
         Ok(())
+    }
+
+    /// How polygon lights meet the horizon in the next draws: exact clipping or the sphere
+    /// approximation (`polylight::Horizon`); rewrites the frame uniform's flag only.
+    pub fn set_horizon(&mut self, horizon: polylight::Horizon) {
+        self.horizon = horizon;
+        let offset = std::mem::offset_of!(FrameUniform, horizon) as u64;
+        self.renderer.queue.write_buffer(&self.frame_buffer, offset, bytemuck::bytes_of(&horizon_code_of(horizon)));
+    }
+
+    /// The horizon treatment of polygon lights in use.
+    #[must_use]
+    pub fn horizon(&self) -> polylight::Horizon {
+        self.horizon
     }
 
     /// The radiance target of the last draw (Rgba32Float: linear rgb, alpha the object code
@@ -418,12 +460,15 @@ fn map_read(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>, Gpu
 }
 
 /// The shading pass's bind group (layout in the crate docs).
+#[allow(clippy::too_many_arguments)] // One per binding group of the layout: clearer than a struct.
 fn shade_group(
     renderer: &GpuRenderer,
     frame: &wgpu::Buffer,
     objects: &wgpu::Buffer,
     materials: &wgpu::Buffer,
     lights: &wgpu::Buffer,
+    shape_lights: &wgpu::Buffer,
+    textured: &TexturedBuffers,
     normal_t: &wgpu::TextureView,
     object: &wgpu::TextureView,
 ) -> wgpu::BindGroup {
@@ -440,6 +485,9 @@ fn shade_group(
             wgpu::BindGroupEntry { binding: 5, resource: R::Sampler(&renderer.sampler) },
             wgpu::BindGroupEntry { binding: 6, resource: R::TextureView(normal_t) },
             wgpu::BindGroupEntry { binding: 7, resource: R::TextureView(object) },
+            wgpu::BindGroupEntry { binding: 8, resource: shape_lights.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 12, resource: textured.lights.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 13, resource: textured.texels.as_entire_binding() },
         ],
     })
 }

@@ -41,11 +41,19 @@ pub struct FrameUniform {
     pub sphere_end: u32,
     /// 1 when the visibility pass drew meshes into the G-buffer, else 0.
     pub mesh_pass: u32,
+    /// Number of shape lights in the shape-light buffer: tubes, then ellipses, then spheres.
+    pub shape_lights: u32,
+    /// How polygon lights meet the horizon ([`horizon_code`]).
+    pub horizon: u32,
+    /// End of the tubes in the shape-light buffer.
+    pub tube_end: u32,
+    /// End of the ellipses (and disks); spheres follow up to `shape_lights`.
+    pub ellipse_end: u32,
     /// Padding.
     pub pad0: u32,
     /// Padding.
     pub pad1: u32,
-    /// Padding to 96 bytes.
+    /// Padding to 112 bytes.
     pub pad2: u32,
 }
 
@@ -56,6 +64,7 @@ impl FrameUniform {
     pub fn new(camera: &Camera, width: u32, height: u32, data: &SceneData) -> Self {
         let (forward, right, up, tan_half_fov) = camera_basis(camera);
         let shape_end = |code: u32| data.objects.iter().filter(|o| o.shape <= code).count() as u32;
+        let kind_end = |kind: u32| data.shape_lights.iter().filter(|l| l.kind <= kind).count() as u32;
         Self {
             eye: f32x3(camera.position),
             tan_half_fov: tan_half_fov as f32,
@@ -70,6 +79,10 @@ impl FrameUniform {
             box_end: shape_end(shape_code::BOX),
             sphere_end: shape_end(shape_code::SPHERE),
             mesh_pass: u32::from(!data.vertices.is_empty()),
+            shape_lights: data.shape_lights.len() as u32,
+            horizon: horizon_code::CLIP,
+            tube_end: kind_end(shape_light_kind::TUBE),
+            ellipse_end: kind_end(shape_light_kind::ELLIPSE),
             pad0: 0,
             pad1: 0,
             pad2: 0,
@@ -227,6 +240,95 @@ pub fn is_convex(vertices: &[DVec3], normal: DVec3) -> bool {
     (turning - std::f64::consts::TAU).abs() < 1e-6
 }
 
+/// WGSL `SHAPE_LIGHT_*` codes ([`ShapeLightData::kind`]).
+pub mod shape_light_kind {
+    /// A tube (cylinder about a segment).
+    pub const TUBE: u32 = 0;
+    /// An ellipse or disk.
+    pub const ELLIPSE: u32 = 1;
+    /// A sphere.
+    pub const SPHERE: u32 = 2;
+}
+
+/// WGSL `SHAPE_LIGHT_*` flag bits ([`ShapeLightData::flags`]).
+pub mod shape_light_flags {
+    /// The ellipse emits on both sides. (No bit for a tube's end caps: the core shades open
+    /// and capped ends alike, `polylight::shape::tube`, so the shader has nothing to read.)
+    pub const TWO_SIDED: u32 = 1;
+}
+
+/// WGSL `Frame.horizon` codes: how polygon lights meet the horizon
+/// (`polylight::Horizon`).
+pub mod horizon_code {
+    /// Clip to the true horizon, transform, clip again (`Horizon::Clip`).
+    pub const CLIP: u32 = 0;
+    /// The unclipped vector form factor through the clipped-cap closed form
+    /// (`Horizon::SphereApproximation`).
+    pub const SPHERE_APPROXIMATION: u32 = 1;
+}
+
+/// The [`horizon_code`] of a horizon treatment.
+#[must_use]
+pub fn horizon_code_of(horizon: polylight::Horizon) -> u32 {
+    match horizon {
+        polylight::Horizon::Clip => horizon_code::CLIP,
+        polylight::Horizon::SphereApproximation => horizon_code::SPHERE_APPROXIMATION,
+    }
+}
+
+/// WGSL `ShapeLight`: one tube, ellipse (disk) or sphere light in world space (shaders/shape_lights.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct ShapeLightData {
+    /// Emitted radiance `color * intensity`.
+    pub radiance: [f32; 3],
+    /// A [`shape_light_kind`].
+    pub kind: u32,
+    /// Tube: `p0`; ellipse and sphere: the centre.
+    pub a: [f32; 3],
+    /// Tube and sphere radius (0 for ellipses).
+    pub radius: f32,
+    /// Tube: `p1 - p0` (the f64 difference, rounded); ellipse: `axis_u`.
+    pub b: [f32; 3],
+    /// [`shape_light_flags`].
+    pub flags: u32,
+    /// Ellipse: `axis_v`.
+    pub c: [f32; 3],
+    /// Padding to 64 bytes.
+    pub pad0: u32,
+}
+
+impl ShapeLightData {
+    /// From a validated world-space shape and its radiance (what `polylight_render`'s scene
+    /// shape light holds).
+    #[must_use]
+    pub fn new(shape: &polylight::shape::Shape, radiance: DVec3) -> Self {
+        use polylight::shape::Shape as S;
+        let (kind, a, radius, b, flags, c) = match shape {
+            S::Tube(t) => (shape_light_kind::TUBE, t.p0(), t.radius(), t.p1() - t.p0(), 0, DVec3::ZERO),
+            S::Ellipse(e) => (
+                shape_light_kind::ELLIPSE,
+                e.center(),
+                0.0,
+                e.axis_u(),
+                if e.sides() == polylight::Sides::Two { shape_light_flags::TWO_SIDED } else { 0 },
+                e.axis_v(),
+            ),
+            S::Sphere(s) => (shape_light_kind::SPHERE, s.center(), s.radius(), DVec3::ZERO, 0, DVec3::ZERO),
+        };
+        Self {
+            radiance: f32x3(radiance),
+            kind,
+            a: f32x3(a),
+            radius: radius as f32,
+            b: f32x3(b),
+            flags,
+            c: f32x3(c),
+            pad0: 0,
+        }
+    }
+}
+
 /// One vertex of the visibility pass (`@location(0..=2)` of `vs_main`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
@@ -254,6 +356,8 @@ pub struct SceneData {
     pub materials: Vec<MaterialData>,
     /// One per light.
     pub lights: Vec<LightData>,
+    /// One per shape light: tubes, then ellipses and disks, then spheres, each in scene order.
+    pub shape_lights: Vec<ShapeLightData>,
     /// Triangle list of every mesh object, in object order (so depth ties go to the first
     /// object, as in the CPU's scan); empty without meshes (no visibility pass then).
     pub vertices: Vec<Vertex>,
@@ -331,9 +435,23 @@ impl SceneData {
             materials: scene.materials.iter().map(MaterialData::new).collect(),
             // Convex lights first: the shading pass runs one loop per light kind.
             lights: {
-                let mut lights: Vec<LightData> = scene.lights.iter().map(LightData::new).collect();
+                let mut lights: Vec<LightData> = scene
+                    .lights
+                    .iter()
+                    // Textured quads have their own buffer (light_texture.rs).
+                    .filter(|l| crate::light_texture::light_texture(l).is_none())
+                    .map(LightData::new)
+                    .collect();
                 lights.sort_by_key(|l| l.convex == 0);
                 lights
+            },
+            // Tubes, ellipses, spheres (a stable sort: scene order within a kind): the shading
+            // pass runs one loop per kind, without a branch on the kind in its body.
+            shape_lights: {
+                let mut shapes: Vec<ShapeLightData> =
+                    scene.shape_lights.iter().map(|l| ShapeLightData::new(&l.shape, l.radiance())).collect();
+                shapes.sort_by_key(|s| s.kind);
+                shapes
             },
             vertices,
         }

@@ -25,9 +25,32 @@
 //!    `theta_over_sin_fast` (diffuse: the horizon-clipped contour with `M = I`). Convex lights
 //!    (the host tests each, [`gpu_types::is_convex`]) take a branch-free path of `2 N + 3` edge
 //!    integrals whether or not a clip cuts; other lights the general one (star terms).
-//!    Specular is `I (f0 norm + (1 - f0) fresnel)` per channel. Output: Rgba32Float, rgb the
+//!    Specular is `I (f0 norm + (1 - f0) fresnel)` per channel. Textured quads
+//!    (`shaders/texture.wgsl`, [`light_texture`]) take the convex path with vector sums: the
+//!    integral is its z, the sum itself the lobe's average direction, whose hit on the light's
+//!    plane (inverse bilinear) and blur pick the prefiltered texel (Heitz et al. 2016, section
+//!    5.2), exactly as `polylight::texture::shade_textured`. Output: Rgba32Float, rgb the
 //!    radiance, alpha the object index + 1, negated where the radiance was not finite (then
 //!    written as 0 and counted in [`GpuRender::non_finite_pixels`]). Every pixel is written.
+//!
+//! **Shape lights** (`shaders/{line,ellipse,horizon,shapes,shape_lights}.wgsl`): tubes, disks,
+//! ellipses and spheres (`Scene::shape_lights`) in their own buffer, sorted by kind (one loop
+//! per kind, no branch on the kind inside: llvmpipe runs both sides of a branch in a loop, and
+//! a dispatch made every shape light cost all three kinds; sorted, each costs 0.6-1.3x a
+//! quad's CPU time, `examples/pass_timing.rs`), moved to each shading point's frame and
+//! integrated as `polylight::shape::Shape::integrate` does (Heitz and Hill 2017: the line
+//! integral times the diameter plus end disks; the transformed ellipse's vector form factor
+//! through the horizon-clipped sphere; a sphere as its facing disk), in f32 with
+//! accurate `atan`/`acos` polynomials and a trigonometry-free Jacobi rotation where WGSL's
+//! intrinsics lost precision (`tests/shape_functions.rs` bounds the error against the f64 core).
+//! The horizon-clipped sphere integral is the closed form, not the 64x64 `SphereTable`: on
+//! llvmpipe both cost the same (15 ns an evaluation), the table is off by up to 2e-2.
+//!
+//! **Horizon** ([`GpuRenderer::set_horizon`], [`GpuFrame::set_horizon`]): polygon lights are
+//! clipped exactly (`polylight::Horizon::Clip`, the default) or shaded by the sphere
+//! approximation (`Horizon::SphereApproximation`, `shaders/sphere_approximation.wgsl`: the
+//! unclipped transformed polygon's vector form factor through the same closed form), a uniform
+//! flag, so switching needs no new pipeline.
 //!
 //! A [`GpuFrame`] ([`GpuRenderer::prepare`]) keeps a scene's buffers and targets:
 //! [`GpuFrame::update`] moves the camera and lights by buffer writes, and
@@ -51,6 +74,9 @@
 //! | 5 | shade | linear clamp-to-edge sampler |
 //! | 6 | shade | mesh G-buffer normal + t (`texture_2d<f32>`, unfilterable; 1x1 and unread without meshes) |
 //! | 7 | shade | mesh G-buffer object index + 1 (`texture_2d<u32>`) |
+//! | 8 | shade | storage `array<ShapeLight>` ([`gpu_types::ShapeLightData`]: tubes, disks, ellipses, spheres) |
+//! | 12 | shade | storage `TexturedLights` ([`light_texture::TexturedHeader`] + [`light_texture::TexturedLightData`]s): textured quads |
+//! | 13 | shade | storage `array<vec4<f32>>`: every level of every light texture, border included ([`light_texture`]) |
 //!
 //! Vertex buffer of the visibility pass: [`gpu_types::Vertex`] (position, object, normal,
 //! face normal), mesh triangles only. Every host struct's size and offsets are tested against naga's layout of
@@ -69,6 +95,7 @@
 mod error;
 mod frame;
 pub mod gpu_types;
+pub mod light_texture;
 mod renderer;
 pub mod shaders;
 pub mod table;

@@ -5,7 +5,7 @@ use crate::frame::{GpuFrame, GpuRender};
 use crate::gpu_types::Vertex;
 use crate::shaders::{SHADE_WGSL, VISIBILITY_WGSL};
 use crate::table::{TableFormat, table_bytes};
-use polylight::LtcTable;
+use polylight::{Horizon, LtcTable};
 use polylight_render::{HdrImage, Scene};
 
 /// G-buffer normal + t, and the radiance target.
@@ -30,6 +30,8 @@ pub struct GpuRenderer {
     pub(crate) visibility_layout: wgpu::BindGroupLayout,
     pub(crate) shade_layout: wgpu::BindGroupLayout,
     pub(crate) max_texture_side: u32,
+    /// How polygon lights meet the horizon in frames prepared from now on.
+    horizon: Horizon,
 }
 
 impl GpuRenderer {
@@ -115,6 +117,7 @@ impl GpuRenderer {
             visibility_layout,
             shade_layout,
             max_texture_side,
+            horizon: Horizon::Clip,
         })
     }
 
@@ -146,6 +149,29 @@ impl GpuRenderer {
     #[must_use]
     pub fn queue(&self) -> &wgpu::Queue {
         &self.queue
+    }
+
+    /// How polygon lights meet the horizon: [`Horizon::Clip`] (exact, the default: clip to the
+    /// true horizon, transform, clip again) or [`Horizon::SphereApproximation`] (the unclipped
+    /// transformed polygon's vector form factor through the clipped-cap closed form, as
+    /// `polylight::SpecularLobe::integrate_with` computes it). Applies to frames prepared after
+    /// the call; [`GpuFrame::set_horizon`] changes a prepared frame. Shape lights always use
+    /// their own horizon handling (`polylight::shape`).
+    pub fn set_horizon(&mut self, horizon: Horizon) {
+        self.horizon = horizon;
+    }
+
+    /// [`Self::set_horizon`] by value.
+    #[must_use]
+    pub fn with_horizon(mut self, horizon: Horizon) -> Self {
+        self.horizon = horizon;
+        self
+    }
+
+    /// The horizon treatment of polygon lights for newly prepared frames.
+    #[must_use]
+    pub fn horizon(&self) -> Horizon {
+        self.horizon
     }
 
     /// The texel format the LTC table was uploaded in.
@@ -326,6 +352,9 @@ fn shade_pipeline(device: &wgpu::Device) -> (wgpu::BindGroupLayout, wgpu::Render
             entry(5, S::FRAGMENT, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
             entry(6, S::FRAGMENT, texture(T::Float { filterable: false }, D::D2)),
             entry(7, S::FRAGMENT, texture(T::Uint, D::D2)),
+            entry(8, S::FRAGMENT, storage()),
+            entry(12, S::FRAGMENT, storage()),
+            entry(13, S::FRAGMENT, storage()),
         ],
     });
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {

@@ -6,9 +6,27 @@
 pub const VISIBILITY_WGSL: &str =
     concat!(include_str!("../shaders/common.wgsl"), include_str!("../shaders/visibility.wgsl"));
 
+/// The shape-light math without any binding: `horizon.wgsl` (the clipped-cap closed form and
+/// the sphere approximation), `line.wgsl`, `ellipse.wgsl` (disks and spheres too) and
+/// `shapes.wgsl` (tubes and the `shape_integrate` dispatch). Part of [`SHADE_WGSL`]; a test
+/// kernel can prepend it to its own entry point.
+pub const SHAPE_FUNCTIONS_WGSL: &str = concat!(
+    include_str!("../shaders/horizon.wgsl"),
+    include_str!("../shaders/line.wgsl"),
+    include_str!("../shaders/ellipse.wgsl"),
+    include_str!("../shaders/shapes.wgsl")
+);
+
 /// Pass 2: the analytic ray cast and LTC shading of every pixel.
 pub const SHADE_WGSL: &str = concat!(
     include_str!("../shaders/common.wgsl"),
     include_str!("../shaders/hit.wgsl"),
-    include_str!("../shaders/shade.wgsl")
+    include_str!("../shaders/shade.wgsl"),
+    include_str!("../shaders/horizon.wgsl"),
+    include_str!("../shaders/line.wgsl"),
+    include_str!("../shaders/ellipse.wgsl"),
+    include_str!("../shaders/shapes.wgsl"),
+    include_str!("../shaders/shape_lights.wgsl"),
+    include_str!("../shaders/sphere_approximation.wgsl"),
+    include_str!("../shaders/texture.wgsl")
 );

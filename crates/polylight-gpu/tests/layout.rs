@@ -2,8 +2,8 @@
 //! every `#[repr(C)]` struct shared with WGSL has the size and field offsets naga gives the
 //! WGSL struct of the same role.
 
-use polylight_gpu::gpu_types::{FrameUniform, LightData, MaterialData, ObjectData};
-use polylight_gpu::shaders::{SHADE_WGSL, VISIBILITY_WGSL};
+use polylight_gpu::gpu_types::{FrameUniform, LightData, MaterialData, ObjectData, ShapeLightData};
+use polylight_gpu::shaders::{SHADE_WGSL, SHAPE_FUNCTIONS_WGSL, VISIBILITY_WGSL};
 use std::mem::{offset_of, size_of};
 
 fn module(source: &str, name: &str) -> naga::Module {
@@ -44,7 +44,9 @@ fn check(module: &naga::Module, name: &str, host_size: usize, host: &[(&str, usi
 /// failure modes of its own that validation does not catch.
 #[test]
 fn every_wgsl_module_validates_and_translates() {
-    for (source, name) in [(VISIBILITY_WGSL, "visibility"), (SHADE_WGSL, "shade")] {
+    for (source, name) in
+        [(VISIBILITY_WGSL, "visibility"), (SHADE_WGSL, "shade"), (SHAPE_FUNCTIONS_WGSL, "shape functions")]
+    {
         let m = module(source, name);
         let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
             .validate(&m)
@@ -77,6 +79,10 @@ fn frame_uniform_matches_wgsl() {
                 ("box_end", offset_of!(FrameUniform, box_end)),
                 ("sphere_end", offset_of!(FrameUniform, sphere_end)),
                 ("mesh_pass", offset_of!(FrameUniform, mesh_pass)),
+                ("shape_lights", offset_of!(FrameUniform, shape_lights)),
+                ("horizon", offset_of!(FrameUniform, horizon)),
+                ("tube_end", offset_of!(FrameUniform, tube_end)),
+                ("ellipse_end", offset_of!(FrameUniform, ellipse_end)),
                 ("pad0", offset_of!(FrameUniform, pad0)),
                 ("pad1", offset_of!(FrameUniform, pad1)),
                 ("pad2", offset_of!(FrameUniform, pad2)),
@@ -136,6 +142,26 @@ fn material_and_light_data_match_wgsl() {
             ("pad1", offset_of!(LightData, pad1)),
             ("pad2", offset_of!(LightData, pad2)),
             ("offsets", offset_of!(LightData, offsets)),
+        ],
+    );
+}
+
+#[test]
+fn shape_light_data_matches_wgsl() {
+    let m = module(SHADE_WGSL, "shade");
+    check(
+        &m,
+        "ShapeLight",
+        size_of::<ShapeLightData>(),
+        &[
+            ("radiance", offset_of!(ShapeLightData, radiance)),
+            ("kind", offset_of!(ShapeLightData, kind)),
+            ("a", offset_of!(ShapeLightData, a)),
+            ("radius", offset_of!(ShapeLightData, radius)),
+            ("b", offset_of!(ShapeLightData, b)),
+            ("flags", offset_of!(ShapeLightData, flags)),
+            ("c", offset_of!(ShapeLightData, c)),
+            ("pad0", offset_of!(ShapeLightData, pad0)),
         ],
     );
 }

@@ -1,11 +1,14 @@
-//! CPU-GPU parity: the default scene and every scene in the repository's `scenes/` folder,
-//! rendered small by both renderers and compared per pixel. Skips without a GPU adapter
+//! CPU-GPU parity: the default scene and every scene in the repository's `scenes/` folder
+//! (shapes.toml: one light of every shape), rendered small by both renderers and compared per
+//! pixel, with exact clipping and with the sphere approximation. Skips without a GPU adapter
 //! (fails instead with `POLYLIGHT_REQUIRE_GPU=1`).
 
 mod common;
 
-use polylight_render::cpu::render_cpu_scalar;
-use polylight_render::{CameraRays, Scene, SceneGeometry};
+use polylight::{Horizon, LtcTable};
+use polylight_gpu::{GpuRender, GpuRenderer};
+use polylight_render::cpu::{render_cpu_scalar, shade_point_with};
+use polylight_render::{CameraRays, HdrImage, Scene, SceneGeometry};
 use std::path::PathBuf;
 
 const WIDTH: u32 = 160;
@@ -97,53 +100,89 @@ fn on_boundary(ids: &[u32], i: usize) -> bool {
 fn gpu_matches_cpu_on_every_scene() {
     let Some(gpu) = common::renderer("gpu_matches_cpu_on_every_scene") else { return };
     eprintln!("adapter {} ({:?}), table {:?}", gpu.adapter_name(), gpu.backend(), gpu.table_format());
-    let extra = if gpu.table_format() == polylight_gpu::TableFormat::Rgba16Float { F16_TABLE_EXTRA } else { 0.0 };
     for (name, scene) in scenes() {
         let cpu = render_cpu_scalar(&scene, WIDTH, HEIGHT);
-        let ids = cpu_objects(&scene);
         let g = gpu.render_detailed(&scene, WIDTH, HEIGHT).unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert_eq!(g.non_finite_pixels, 0, "{name}: non-finite GPU pixels");
-        assert!(g.image.pixels.iter().flatten().all(|c| c.is_finite()), "{name}: NaN in the GPU image");
-        let mean: f64 =
-            cpu.image.pixels.iter().flatten().map(|&c| f64::from(c)).sum::<f64>() / (3 * cpu.image.pixels.len()) as f64;
-        let mut silhouettes = 0;
-        let mut errors: Vec<f64> = Vec::new();
-        let mut worst = (0.0f64, 0usize);
-        for (i, (c, gp)) in cpu.image.pixels.iter().zip(&g.image.pixels).enumerate() {
-            if ids[i] != g.objects[i] {
-                assert!(
-                    on_boundary(&ids, i),
-                    "{name}: pixel {i} hits object {} on the GPU, {} on the CPU, away from any silhouette",
-                    g.objects[i],
-                    ids[i]
-                );
-                silhouettes += 1;
-                continue;
-            }
-            for k in 0..3 {
-                let (c, gv) = (f64::from(c[k]), f64::from(gp[k]));
-                let rel = (gv - c).abs() / c.abs().max(1e-3 * mean);
-                errors.push(rel);
-                if rel > worst.0 {
-                    worst = (rel, i);
+        compare(&name, &gpu, &scene, &cpu.image, &g);
+    }
+}
+
+/// The polygon lights of every scene by the sphere approximation
+/// (`GpuRenderer::set_horizon(Horizon::SphereApproximation)`) against the CPU renderer's f64
+/// `shade_point_with(.., Horizon::SphereApproximation)` (the core's
+/// `SpecularLobe::integrate_with(.., Horizon::SphereApproximation)` and
+/// `transformed_sphere_form_factor(.., I)`, with `shade_point`'s early-outs), shape lights
+/// and textured quads as `shade_point` shades them. Same method and tolerances as the clipped
+/// parity: the shader's sums are the same edge integrals, unclipped, through horizon.wgsl's
+/// closed form (tests/shape_functions.rs bounds its f32 error far below these).
+#[test]
+fn gpu_sphere_approximation_matches_the_core() {
+    let Some(mut gpu) = common::renderer("gpu_sphere_approximation_matches_the_core") else { return };
+    gpu.set_horizon(Horizon::SphereApproximation);
+    let table = LtcTable::ggx();
+    for (name, scene) in scenes() {
+        let rays = CameraRays::new(&scene.camera, WIDTH, HEIGHT);
+        let geometry = SceneGeometry::new(&scene);
+        let mut cpu = HdrImage::black(WIDTH, HEIGHT);
+        for y in 0..HEIGHT {
+            for x in 0..WIDTH {
+                let ray = rays.ray(x, y);
+                if let Some(hit) = geometry.intersect(&ray) {
+                    let rgb = shade_point_with(&scene, table, &hit, ray.origin, Horizon::SphereApproximation);
+                    cpu.pixels[(x + y * WIDTH) as usize] = rgb.as_vec3().to_array();
                 }
             }
         }
-        errors.sort_by(f64::total_cmp);
-        let q = |f: f64| errors[((errors.len() - 1) as f64 * f) as usize];
-        let (wx, wy) = (worst.1 as u32 % WIDTH, worst.1 as u32 / WIDTH);
-        eprintln!(
-            "{name}: silhouette pixels {silhouettes}, relative error median {:.2e} p99 {:.2e} max {:.2e} at ({wx}, {wy}): cpu {:?} gpu {:?}",
-            q(0.5),
-            q(0.99),
-            worst.0,
-            cpu.image.pixels[worst.1],
-            g.image.pixels[worst.1]
-        );
-        let fraction = f64::from(silhouettes) / f64::from(WIDTH * HEIGHT);
-        assert!(fraction <= MAX_SILHOUETTE_FRACTION, "{name}: {silhouettes} silhouette pixels");
-        assert!(q(0.5) <= MEDIAN_TOLERANCE, "{name}: median relative error {:.3e}", q(0.5));
-        assert!(q(0.99) <= P99_TOLERANCE + extra, "{name}: p99 relative error {:.3e}", q(0.99));
-        assert!(worst.0 <= MAX_TOLERANCE + extra, "{name}: max relative error {:.3e} at ({wx}, {wy})", worst.0);
+        let g = gpu.render_detailed(&scene, WIDTH, HEIGHT).unwrap_or_else(|e| panic!("{name}: {e}"));
+        compare(&format!("{name} (sphere approximation)"), &gpu, &scene, &cpu, &g);
     }
+}
+
+/// Compares a GPU render with the CPU's f64 image of the same scene by the method and
+/// tolerances above (pixels hitting different objects excluded, at silhouettes only).
+fn compare(name: &str, gpu: &GpuRenderer, scene: &Scene, cpu: &HdrImage, g: &GpuRender) {
+    let extra = if gpu.table_format() == polylight_gpu::TableFormat::Rgba16Float { F16_TABLE_EXTRA } else { 0.0 };
+    let ids = cpu_objects(scene);
+    assert_eq!(g.non_finite_pixels, 0, "{name}: non-finite GPU pixels");
+    assert!(g.image.pixels.iter().flatten().all(|c| c.is_finite()), "{name}: NaN in the GPU image");
+    let mean: f64 = cpu.pixels.iter().flatten().map(|&c| f64::from(c)).sum::<f64>() / (3 * cpu.pixels.len()) as f64;
+    let mut silhouettes = 0;
+    let mut errors: Vec<f64> = Vec::new();
+    let mut worst = (0.0f64, 0usize);
+    for (i, (c, gp)) in cpu.pixels.iter().zip(&g.image.pixels).enumerate() {
+        if ids[i] != g.objects[i] {
+            assert!(
+                on_boundary(&ids, i),
+                "{name}: pixel {i} hits object {} on the GPU, {} on the CPU, away from any silhouette",
+                g.objects[i],
+                ids[i]
+            );
+            silhouettes += 1;
+            continue;
+        }
+        for k in 0..3 {
+            let (c, gv) = (f64::from(c[k]), f64::from(gp[k]));
+            let rel = (gv - c).abs() / c.abs().max(1e-3 * mean);
+            errors.push(rel);
+            if rel > worst.0 {
+                worst = (rel, i);
+            }
+        }
+    }
+    errors.sort_by(f64::total_cmp);
+    let q = |f: f64| errors[((errors.len() - 1) as f64 * f) as usize];
+    let (wx, wy) = (worst.1 as u32 % WIDTH, worst.1 as u32 / WIDTH);
+    eprintln!(
+        "{name}: silhouette pixels {silhouettes}, relative error median {:.2e} p99 {:.2e} max {:.2e} at ({wx}, {wy}): cpu {:?} gpu {:?}",
+        q(0.5),
+        q(0.99),
+        worst.0,
+        cpu.pixels[worst.1],
+        g.image.pixels[worst.1]
+    );
+    let fraction = f64::from(silhouettes) / f64::from(WIDTH * HEIGHT);
+    assert!(fraction <= MAX_SILHOUETTE_FRACTION, "{name}: {silhouettes} silhouette pixels");
+    assert!(q(0.5) <= MEDIAN_TOLERANCE, "{name}: median relative error {:.3e}", q(0.5));
+    assert!(q(0.99) <= P99_TOLERANCE + extra, "{name}: p99 relative error {:.3e}", q(0.99));
+    assert!(worst.0 <= MAX_TOLERANCE + extra, "{name}: max relative error {:.3e} at ({wx}, {wy})", worst.0);
 }

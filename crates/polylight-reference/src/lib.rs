@@ -57,7 +57,7 @@ pub use quadrature::diffuse_quadrature;
 pub use query::{ALPHA_MAX, ALPHA_MIN, Query};
 pub use shapes::{Shape, ShapeReference, shape_diffuse, shape_reference, shape_specular};
 pub use specular::{directional_albedo, specular_brdf_sampling, specular_light_sampling, specular_mis};
-pub use textured::{TextureImage, TexturedError, TexturedReference, textured_reference};
+pub use textured::{QuadMap, TextureImage, TexturedError, TexturedReference, textured_reference};
 
 /// Reference specular and diffuse values for one query.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -14,7 +14,7 @@ use crate::error::ReferenceError;
 use crate::estimate::{Accumulator, Estimate};
 use crate::estimator::Lobe;
 use crate::light::PreparedLight;
-use crate::polygon::{PlanarPolygon, orient};
+use crate::polygon::orient;
 use crate::query::{Query, prepare};
 use crate::specular::Ggx;
 use glam::{DVec2, DVec3};
@@ -89,16 +89,26 @@ pub struct TexturedReference {
     pub diffuse: [Estimate; 3],
 }
 
-/// The quad's bilinear map in the light's plane coordinates.
-struct QuadMap {
+/// A textured quad's bilinear map `p(u, v) = (1-u)(1-v) p0 + u(1-v) p1 + u v p2 + (1-u) v p3`,
+/// inverted: the texture coordinates of a point of the quad.
+#[derive(Clone, Debug)]
+pub struct QuadMap {
+    /// The light's plane frame: a point of the plane and its in-plane axes.
+    center: DVec3,
+    axes: [DVec3; 2],
+    /// The vertices in the plane frame, texture-coordinate order.
     corners: [DVec2; 4],
 }
 
 impl QuadMap {
-    fn new(vertices: &[DVec3], plane: &PlanarPolygon) -> Result<Self, TexturedError> {
+    /// The map of the quad `vertices` (texture-coordinate order) of the prepared `light` (built
+    /// from the same vertices; its plane frame is reused). Errors: not 4 vertices, or not
+    /// convex (the bilinear map would fold).
+    pub fn new(vertices: &[DVec3], light: &PreparedLight) -> Result<Self, TexturedError> {
         if vertices.len() != 4 {
             return Err(TexturedError::NotQuad(vertices.len()));
         }
+        let plane = &light.polygon;
         let corners = [0, 1, 2, 3].map(|i| plane.to_plane(vertices[i]));
         // The plane frame makes the polygon counter-clockwise, so a convex corner turns left.
         let scale = (corners[2] - corners[0]).length_squared().max((corners[3] - corners[1]).length_squared());
@@ -107,7 +117,7 @@ impl QuadMap {
                 return Err(TexturedError::NotConvex(i));
             }
         }
-        Ok(Self { corners })
+        Ok(Self { center: plane.center, axes: [plane.u, plane.w], corners })
     }
 
     fn point(&self, uv: DVec2) -> DVec2 {
@@ -115,16 +125,20 @@ impl QuadMap {
         a * ((1.0 - uv.x) * (1.0 - uv.y)) + b * (uv.x * (1.0 - uv.y)) + c * (uv.x * uv.y) + d * ((1.0 - uv.x) * uv.y)
     }
 
-    /// `(u, v)` of a point of the quad by Newton's method on the bilinear map, from the
-    /// centre (quadratic convergence for a convex quad; 1e-13 of the quad's size in a handful
-    /// of steps), clamped to the unit square.
-    fn uv(&self, target: DVec2) -> DVec2 {
+    /// `(u, v)` of the point `p` of the quad's plane by Newton's method on the bilinear map,
+    /// from the centre (quadratic convergence for a convex quad; 1e-13 of the quad's size in a
+    /// handful of steps, 32 at most), clamped to the unit square.
+    #[must_use]
+    pub fn uv(&self, p: DVec3) -> DVec2 {
+        let offset = p - self.center;
+        let target = DVec2::new(offset.dot(self.axes[0]), offset.dot(self.axes[1]));
         let [a, b, c, d] = self.corners;
         let size = (c - a).length().max((d - b).length());
         let mut uv = DVec2::splat(0.5);
         for _ in 0..32 {
             let residual = target - self.point(uv);
-            if residual.length() <= 1e-13 * size {
+            // A NaN residual stops too.
+            if residual.length().partial_cmp(&(1e-13 * size)) != Some(std::cmp::Ordering::Greater) {
                 break;
             }
             let du = (b - a) * (1.0 - uv.y) + (c - d) * uv.y;
@@ -144,7 +158,7 @@ impl QuadMap {
 fn radiance(light: &PreparedLight, map: &QuadMap, texture: &TextureImage, l: DVec3) -> DVec3 {
     let plane = &light.polygon;
     let t = plane.offset / plane.normal.dot(l);
-    texture.bilinear(map.uv(plane.to_plane(l * t)))
+    texture.bilinear(map.uv(l * t))
 }
 
 /// One MIS iteration with textured radiance: as the untextured estimator, each term times the
@@ -204,7 +218,7 @@ pub fn textured_reference(
     let Some(light) = &p.light else {
         return Ok(TexturedReference { specular: [Estimate::ZERO; 3], diffuse: [Estimate::ZERO; 3] });
     };
-    let map = QuadMap::new(&query.vertices, &light.polygon)?;
+    let map = QuadMap::new(&query.vertices, light)?;
     let ggx = Ggx::new(&p);
     Ok(TexturedReference {
         specular: estimate_rgb(&ggx, light, &map, texture, samples, seed),
@@ -217,20 +231,24 @@ mod tests {
     use super::*;
 
     #[test]
-    fn newton_inverts_a_skewed_quad() {
+    fn newton_inverts_a_skewed_quad_in_3d() {
         let vertices = [
             DVec3::new(-1.0, -0.8, 2.0),
-            DVec3::new(1.3, -1.0, 2.0),
-            DVec3::new(0.9, 1.2, 2.0),
-            DVec3::new(-0.7, 0.6, 2.0),
+            DVec3::new(1.3, -1.0, 2.5),
+            DVec3::new(0.9, 1.2, 2.4),
+            DVec3::new(-0.7, 0.6, 1.9),
         ];
-        let plane = PlanarPolygon::new(&vertices).unwrap().unwrap();
-        let map = QuadMap::new(&vertices, &plane).unwrap();
+        // Make it planar (in a tilted plane): project vertex 3 onto the plane of the first three.
+        let n = (vertices[1] - vertices[0]).cross(vertices[2] - vertices[0]).normalize();
+        let q = [vertices[0], vertices[1], vertices[2], vertices[3] - n * (vertices[3] - vertices[0]).dot(n)];
+        let light = PreparedLight::new(&q, true).unwrap().unwrap();
+        let map = QuadMap::new(&q, &light).unwrap();
         for (u, v) in [(0.0, 0.0), (0.3, 0.7), (0.9, 0.1), (1.0, 1.0), (0.5, 0.5)] {
-            let uv = DVec2::new(u, v);
-            let back = map.uv(map.point(uv));
-            assert!((back - uv).length() < 1e-12, "{uv} -> {back}");
+            let p = q[0] * ((1.0 - u) * (1.0 - v)) + q[1] * (u * (1.0 - v)) + q[2] * (u * v) + q[3] * ((1.0 - u) * v);
+            let back = map.uv(p);
+            assert!((back - DVec2::new(u, v)).length() < 1e-12, "({u}, {v}) -> {back}");
         }
+        assert_eq!(QuadMap::new(&q[..3], &light).unwrap_err(), TexturedError::NotQuad(3));
     }
 
     #[test]

@@ -8,6 +8,12 @@
 //! - `render_cpu_1080p/default`: the whole `render_cpu` of the default scene (4 lights).
 //! - `render_270p/{simd,scalar}`: `render_cpu` and the scalar f64 `render_cpu_scalar` of the
 //!   default scene at 480x270, for their ratio.
+//! - `render_cpu_1080p_one_light/*`: the whole `render_cpu` frame of the floor lit by one light
+//!   of each kind, about 1 m across, 2.5 m up, facing down: `quad` (the SIMD kernel),
+//!   `tube`, `capped_tube`, `disk`, `ellipse`, `sphere` (the f64 shape-light lanes after the
+//!   kernel), `textured_quad` (the scalar f64 core calls per pixel after the kernel), and
+//!   `none` (visibility alone), for the cost of each
+//!   shape relative to a quad; `quad_scalar_path` is the quad through `render_cpu_scalar`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use polylight::LtcTable;
@@ -42,7 +48,9 @@ scale = [100, 1, 100]
 material = "floor"
 {lights}"#
     );
-    Scene::parse(&text, "bench.toml").expect("the bench scene is valid")
+    // Texture paths resolve from the repository's scenes/ folder.
+    let scenes = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+    Scene::parse_in(&text, "bench.toml", &scenes).expect("the bench scene is valid")
 }
 
 /// `count` 1 m x 1 m quads 2.5 m up facing down, on a grid over the visible floor.
@@ -91,6 +99,27 @@ fn shade_rows(rows: &[GBuffer], tables: &MaterialTables, lights: &[KernelLight],
     rows.par_iter().zip(out.par_chunks_mut(W as usize)).map(|(g, row)| shade_gbuffer(g, tables, lights, row)).sum()
 }
 
+/// One light of each kind over the floor, about 1 m across, 2.5 m up, facing down.
+fn one_light_cases() -> Vec<(&'static str, String)> {
+    let quad = "[[light]]\nshape = \"rectangle\"\ntranslation = [0, 2.5, -1]\nrotation_deg = [90, 0, 0]\nscale = [0.5, 0.5, 1]\nintensity = 5\n";
+    let tube =
+        "[[light]]\nshape = \"tube\"\np0 = [-0.5, 2.5, -1]\np1 = [0.5, 2.5, -1]\nradius = 0.05\nintensity = 50\n";
+    vec![
+        ("none", String::new()),
+        ("quad", quad.to_owned()),
+        ("tube", tube.to_owned()),
+        ("capped_tube", format!("{tube}caps = true\n")),
+        ("disk", "[[light]]\nshape = \"disk\"\ncenter = [0, 2.5, -1]\nnormal = [0, -1, 0]\nradius = 0.56\nintensity = 5\n".to_owned()),
+        (
+            "ellipse",
+            "[[light]]\nshape = \"ellipse\"\ncenter = [0, 2.5, -1]\naxis_u = [0.7, 0, 0]\naxis_v = [0, 0, 0.45]\nintensity = 5\n"
+                .to_owned(),
+        ),
+        ("sphere", "[[light]]\nshape = \"sphere\"\ncenter = [0, 2.5, -1]\nradius = 0.3\nintensity = 5\n".to_owned()),
+        ("textured_quad", format!("{quad}texture = \"assets/stained_glass.png\"\n")),
+    ]
+}
+
 fn bench(c: &mut Criterion) {
     let mut out = vec![[0.0f32; 3]; (W * H) as usize];
     let mut group = c.benchmark_group("shade_1080p");
@@ -128,6 +157,17 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("render_cpu_1080p");
     group.sample_size(10);
     group.bench_function("default", |b| b.iter(|| black_box(render_cpu(&scene, W, H))));
+    group.finish();
+
+    let mut group = c.benchmark_group("render_cpu_1080p_one_light");
+    group.sample_size(10);
+    for (name, light) in one_light_cases() {
+        let scene = floor_scene(&light);
+        group.bench_function(name, |b| b.iter(|| black_box(render_cpu(&scene, W, H))));
+    }
+    // The quad through the scalar f64 path (as the shapes go), for scale.
+    let scene = floor_scene(&one_light_cases()[1].1);
+    group.bench_function("quad_scalar_path", |b| b.iter(|| black_box(render_cpu_scalar(&scene, W, H))));
     group.finish();
 
     let mut group = c.benchmark_group("render_270p");

@@ -14,15 +14,32 @@
 //! Both are evaluated in the local frame `polylight::ShadingFrame::new(n, v)`, the light's
 //! world vertices taken relative to `p`. A view at or below the horizon (`n.v <= 0`) shades to
 //! black, as does a ray that hits nothing.
+//!
+//! The other lights, with the same lobe and albedos:
+//! - **shape lights** (tubes, disks, ellipses, spheres; Heitz and Hill 2017): the shape moved
+//!   to the local frame (`Shape::relative_to`), `I = Shape::integrate(M^-1)` and
+//!   `E = Shape::integrate(identity)`;
+//! - **textured quads** (Heitz et al. 2016, section 5.2, eq. 14): `I` and `E` each times the
+//!   prefiltered texture fetched under its own lobe (`polylight::texture::textured_form_factor`),
+//!   so both are RGB.
+//!
+//! [`render_cpu`] shades the untextured polygons in its f32 kernel, the shape lights in f64
+//! lanes with the core's math ([`crate::simd::shapes`]), and adds the textured quads through the
+//! same f64 calls as [`shade_point`]; each point's frame and lobe are set up once for all of
+//! them.
 
-use crate::Scene;
 use crate::camera_ray::CameraRays;
 use crate::hdr_image::HdrImage;
 use crate::intersect::{Hit, SceneGeometry};
-use crate::simd::{GBuffer, KernelLight, MaterialTables, shade_gbuffer};
-use glam::DVec3;
+use crate::simd::{
+    GBuffer, KernelLight, LaneShapeLight, MaterialTables, ShapeMaterials, shade_gbuffer, shade_shape_row,
+};
+use crate::{Light, LightTexture, Scene, ShapeLight};
+use glam::{DMat3, DVec3};
+use polylight::horizon::transformed_sphere_form_factor;
 use polylight::polygon::form_factor;
-use polylight::{LtcTable, ShadingFrame, Sides, SpecularLobe};
+use polylight::texture::{TexturedQuad, textured_form_factor};
+use polylight::{Horizon, LtcTable, ShadingFrame, Sides, SpecularLobe};
 use rayon::prelude::*;
 
 /// A CPU-rendered image and what went wrong while making it.
@@ -43,7 +60,19 @@ pub fn render_cpu(scene: &Scene, width: u32, height: u32) -> CpuRender {
     let rays = CameraRays::new(&scene.camera, width, height);
     let geometry = SceneGeometry::new(scene);
     let tables = MaterialTables::new(LtcTable::ggx(), &scene.materials);
-    let lights: Vec<KernelLight> = scene.lights.iter().map(|l| KernelLight::new(l, scene.camera.position)).collect();
+    // Textured quads are shaded with the scalar core calls, like the shape lights.
+    let lights: Vec<KernelLight> = scene
+        .lights
+        .iter()
+        .filter(|l| l.texture.is_none())
+        .map(|l| KernelLight::new(l, scene.camera.position))
+        .collect();
+    let shapes: Vec<LaneShapeLight> = scene.shape_lights.iter().map(LaneShapeLight::new).collect();
+    let shape_materials = ShapeMaterials::new(&scene.materials);
+    let others =
+        Others { scene, table: LtcTable::ggx(), tables: &tables, materials: &shape_materials, shapes: &shapes };
+    let scalar_only = has_scalar_only_lights(scene);
+    let eye = scene.camera.position;
     let mut image = HdrImage::black(width, height);
     let row_len = width.max(1) as usize;
     let non_finite_pixels = image
@@ -51,14 +80,75 @@ pub fn render_cpu(scene: &Scene, width: u32, height: u32) -> CpuRender {
         .par_chunks_mut(row_len)
         .enumerate()
         .map_init(
-            || GBuffer::with_capacity(row_len),
-            |gbuffer, (y, row)| {
-                visibility_row(&geometry, &rays, scene.camera.position, y as u32, row.len() as u32, gbuffer);
-                shade_gbuffer(gbuffer, &tables, &lights, row)
+            || (GBuffer::with_capacity(row_len), Vec::with_capacity(row_len), OtherLights::default()),
+            |(gbuffer, hits, other), (y, row)| {
+                let keep = scalar_only.then_some(&mut *hits);
+                visibility_row_keeping(&geometry, &rays, eye, y as u32, row.len() as u32, gbuffer, keep);
+                let mut non_finite = shade_gbuffer(gbuffer, &tables, &lights, row);
+                if scalar_only {
+                    non_finite += other.add(&others, hits, eye, row);
+                }
+                non_finite
             },
         )
         .sum();
     CpuRender { image, non_finite_pixels }
+}
+
+/// What [`render_cpu`] needs for the lights its polygon kernel leaves out.
+struct Others<'a> {
+    scene: &'a Scene,
+    table: &'a LtcTable,
+    tables: &'a MaterialTables,
+    materials: &'a ShapeMaterials,
+    shapes: &'a [LaneShapeLight],
+}
+
+/// A row's buffer for the lights the polygon kernel leaves out (reused from row to row).
+#[derive(Default)]
+struct OtherLights {
+    extra: Vec<DVec3>,
+}
+
+impl OtherLights {
+    /// Adds the lights the kernel leaves out to the kernel's `row`, at the `hits` of its pixels:
+    /// the shape lights in f64 lanes ([`shade_shape_row`]), the textured quads by the scalar core
+    /// calls; what [`shade_point_scalar_only`] computes, up to rounding. A non-finite sum writes
+    /// 0 and counts (the return value; a pixel both parts found non-finite counts twice, and
+    /// none is expected).
+    fn add(&mut self, others: &Others<'_>, hits: &[Option<Hit>], eye: DVec3, row: &mut [[f32; 3]]) -> usize {
+        let scene = others.scene;
+        self.extra.clear();
+        if scene.lights.iter().any(|l| l.texture.is_some()) {
+            let textured = |hit: &Option<Hit>| {
+                let point = hit.as_ref().and_then(|h| PointShading::new(scene, others.table, h, eye));
+                point.map_or(DVec3::ZERO, |p| p.textured_lights(scene))
+            };
+            self.extra.extend(hits.iter().map(textured));
+        } else {
+            self.extra.resize(hits.len(), DVec3::ZERO);
+        }
+        shade_shape_row(hits, eye, others.tables, others.materials, others.shapes, &mut self.extra);
+        add_rows(row, hits, &self.extra)
+    }
+}
+
+/// Adds `extra` to the pixels of `row` that have a hit; a non-finite sum writes 0 and counts.
+fn add_rows(row: &mut [[f32; 3]], hits: &[Option<Hit>], extra: &[DVec3]) -> usize {
+    let mut non_finite = 0;
+    for ((pixel, hit), extra) in row.iter_mut().zip(hits).zip(extra) {
+        if hit.is_none() {
+            continue;
+        }
+        let sum = [0, 1, 2].map(|c| pixel[c] + extra[c] as f32);
+        if sum.iter().all(|c| c.is_finite()) {
+            *pixel = sum;
+        } else {
+            *pixel = [0.0; 3];
+            non_finite += 1;
+        }
+    }
+    non_finite
 }
 
 /// Primary visibility of image row `y` (pixels `0..width`): casts the pixel-centre rays and
@@ -71,10 +161,30 @@ pub fn visibility_row(
     width: u32,
     gbuffer: &mut GBuffer,
 ) {
+    visibility_row_keeping(geometry, rays, eye, y, width, gbuffer, None);
+}
+
+/// [`visibility_row`] that also keeps the f64 hits (one per pixel) in `hits` when given.
+fn visibility_row_keeping(
+    geometry: &SceneGeometry,
+    rays: &CameraRays,
+    eye: DVec3,
+    y: u32,
+    width: u32,
+    gbuffer: &mut GBuffer,
+    mut hits: Option<&mut Vec<Option<Hit>>>,
+) {
     gbuffer.clear();
+    if let Some(hits) = hits.as_deref_mut() {
+        hits.clear();
+    }
     for x in 0..width {
         let ray = rays.ray(x, y);
-        gbuffer.push(geometry.intersect(&ray).as_ref(), eye);
+        let hit = geometry.intersect(&ray);
+        gbuffer.push(hit.as_ref(), eye);
+        if let Some(hits) = hits.as_deref_mut() {
+            hits.push(hit);
+        }
     }
     gbuffer.pad();
 }
@@ -110,34 +220,121 @@ pub fn render_cpu_scalar(scene: &Scene, width: u32, height: u32) -> CpuRender {
 }
 
 /// Linear RGB radiance toward `eye` at `hit` from every light of `scene` (see the
-/// [module docs](self)).
+/// [module docs](self)): polygon lights, textured quads and shape lights.
 #[must_use]
 pub fn shade_point(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3) -> DVec3 {
+    shade_point_with(scene, table, hit, eye, Horizon::Clip)
+}
+
+/// [`shade_point`] with the horizon treatment of the untextured polygon lights chosen
+/// (issue 5.3): [`Horizon::Clip`] clips them to the horizon (exact, what [`shade_point`] does);
+/// [`Horizon::SphereApproximation`] shades their unclipped transformed form-factor vector
+/// through the horizon-clipped sphere (`polylight::horizon`), specular and diffuse alike, as the
+/// GPU renderer's sphere mode does. In both modes a one-sided light seen from behind and a light
+/// wholly below the horizon give exactly 0 (the renderer's early-outs, so the approximation
+/// cannot leak light from below the surface). Textured quads and shape lights are shaded as
+/// [`shade_point`] does in both modes.
+#[must_use]
+pub fn shade_point_with(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3, horizon: Horizon) -> DVec3 {
+    let Some(point) = PointShading::new(scene, table, hit, eye) else { return DVec3::ZERO };
     let mut radiance = DVec3::ZERO;
-    let Ok(frame) = ShadingFrame::new(hit.normal, eye - hit.position) else { return radiance };
-    let material = &scene.materials[hit.material];
-    // The lobe depends on the view and material only: one lookup per point, whose `norm` and
-    // `fresnel` give the specular albedo per colour channel.
-    let (lobe, entry) = SpecularLobe::unit(table, material.alpha(), frame.local_view());
-    let (norm, fresnel) = (f64::from(entry.norm), f64::from(entry.fresnel));
-    let f0 = material.f0();
-    let specular_albedo = f0 * norm + (DVec3::ONE - f0) * fresnel;
-    let diffuse_color = material.diffuse_color();
-    let to_local = frame.to_local_matrix();
-    for light in &scene.lights {
+    for light in scene.lights.iter().filter(|l| l.texture.is_none()) {
+        radiance += point.polygon(light, horizon);
+    }
+    radiance + point.scalar_only_lights(scene)
+}
+
+/// What [`render_cpu`]'s kernel leaves out, at one point: the textured quads and shape lights of
+/// `scene`, in f64 exactly as [`shade_point`] computes them (0 when there are none).
+#[must_use]
+pub fn shade_point_scalar_only(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3) -> DVec3 {
+    PointShading::new(scene, table, hit, eye).map_or(DVec3::ZERO, |point| point.scalar_only_lights(scene))
+}
+
+/// Whether `scene` has lights that [`render_cpu`] shades outside its kernel.
+fn has_scalar_only_lights(scene: &Scene) -> bool {
+    !scene.shape_lights.is_empty() || scene.lights.iter().any(|l| l.texture.is_some())
+}
+
+/// One shading point: its frame, the material's lobe and albedos, shared by every light.
+struct PointShading {
+    position: DVec3,
+    to_local: DMat3,
+    lobe: SpecularLobe,
+    /// `f0 norm + (1 - f0) fresnel` per channel.
+    specular_albedo: DVec3,
+    diffuse_color: DVec3,
+}
+
+impl PointShading {
+    /// `None` when the view is at or below the horizon (black).
+    fn new(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3) -> Option<Self> {
+        let frame = ShadingFrame::new(hit.normal, eye - hit.position).ok()?;
+        let material = &scene.materials[hit.material];
+        // The lobe depends on the view and material only: one lookup per point, whose `norm` and
+        // `fresnel` give the specular albedo per colour channel.
+        let (lobe, entry) = SpecularLobe::unit(table, material.alpha(), frame.local_view());
+        let (norm, fresnel) = (f64::from(entry.norm), f64::from(entry.fresnel));
+        let f0 = material.f0();
+        Some(Self {
+            position: hit.position,
+            to_local: frame.to_local_matrix(),
+            lobe,
+            specular_albedo: f0 * norm + (DVec3::ONE - f0) * fresnel,
+            diffuse_color: material.diffuse_color(),
+        })
+    }
+
+    /// An untextured polygon light.
+    fn polygon(&self, light: &Light, horizon: Horizon) -> DVec3 {
         let sides = if light.two_sided { Sides::Two } else { Sides::One };
         // One-sided and seen from behind or edge-on: exactly 0, as polylight gives.
-        if sides == Sides::One && (hit.position - light.vertices[0]).dot(light.normal()) <= 0.0 {
-            continue;
+        if sides == Sides::One && (self.position - light.vertices[0]).dot(light.normal()) <= 0.0 {
+            return DVec3::ZERO;
         }
-        let polygon = light.polygon.relative_to(hit.position, to_local);
+        let polygon = light.polygon.relative_to(self.position, self.to_local);
         // Entirely below the horizon: exactly 0 too.
         if polygon.vertices().iter().all(|v| v.z <= 0.0) {
-            continue;
+            return DVec3::ZERO;
         }
-        let integral = lobe.integrate(&polygon, sides);
-        let diffuse = form_factor(&polygon, sides);
-        radiance += light.radiance() * (diffuse_color * diffuse + specular_albedo * integral);
+        let integral = self.lobe.integrate_with(&polygon, sides, horizon);
+        let diffuse = match horizon {
+            Horizon::Clip => form_factor(&polygon, sides),
+            Horizon::SphereApproximation => transformed_sphere_form_factor(&polygon, sides, DMat3::IDENTITY),
+        };
+        light.radiance() * (self.diffuse_color * diffuse + self.specular_albedo * integral)
     }
-    radiance
+
+    /// A textured quad (Heitz et al. 2016, section 5.2, eq. 14): the LTC integral (the horizon
+    /// clipped first, as for untextured lights) times the prefiltered texture under the lobe,
+    /// and the clipped form factor times the texture under the cosine.
+    fn textured(&self, light: &Light, texture: &LightTexture) -> DVec3 {
+        // Validated when the scene was read (4 vertices, convex); a rigid motion keeps it so.
+        let Ok(quad) = TexturedQuad::new(light.polygon.relative_to(self.position, self.to_local)) else {
+            return DVec3::ZERO;
+        };
+        let sides = if light.two_sided { Sides::Two } else { Sides::One };
+        let texture = &*texture.texture;
+        let specular = textured_form_factor(&quad, sides, self.lobe.m_inv, true, texture);
+        let diffuse = textured_form_factor(&quad, sides, DMat3::IDENTITY, false, texture);
+        light.radiance() * (self.diffuse_color * diffuse + self.specular_albedo * specular)
+    }
+
+    /// A tube, disk, ellipse or sphere light (Heitz and Hill 2017, `polylight::shape`).
+    fn shape(&self, light: &ShapeLight) -> DVec3 {
+        let shape = light.shape.relative_to(self.position, self.to_local);
+        let specular = shape.integrate(self.lobe.m_inv);
+        let diffuse = shape.integrate(DMat3::IDENTITY);
+        light.radiance() * (self.diffuse_color * diffuse + self.specular_albedo * specular)
+    }
+
+    /// The textured quads and shape lights of `scene`.
+    fn scalar_only_lights(&self, scene: &Scene) -> DVec3 {
+        self.textured_lights(scene) + scene.shape_lights.iter().map(|l| self.shape(l)).sum::<DVec3>()
+    }
+
+    /// The textured quads of `scene`.
+    fn textured_lights(&self, scene: &Scene) -> DVec3 {
+        scene.lights.iter().filter_map(|l| l.texture.as_ref().map(|t| self.textured(l, t))).sum()
+    }
 }

@@ -7,6 +7,8 @@
 //!   parallel; output linear HDR ([`HdrImage`]).
 //! - Image files ([`image_out`]): EXR (linear f32) or PNG (exposure, ACES fitted tonemap,
 //!   sRGB), by extension.
+//! - Reading images ([`image_in`]): PNG (sRGB) or EXR (linear, optional variance) into linear
+//!   RGB, for light textures and `polylight compare`.
 //!
 //! ## Scenes
 //!
@@ -63,6 +65,24 @@
 //!   right-hand-rule (Newell) normal: world `vertices` are listed counter-clockwise as seen from
 //!   the lit side (polylight's convention); shape lights get that winding automatically, also
 //!   under a mirroring scale.
+//! - `[[light]]` shape lights (`polylight::shape`, [`Scene::shape_lights`]), in world space with
+//!   `polylight eval`'s field names: `shape = "tube"` with `p0`, `p1` (the axis' endpoints),
+//!   `radius`, `caps` (default false; an open tube's inner wall emits too; LTC shades an open
+//!   end like a cap, since the inner wall seen through it emits like the end disk, so `caps`
+//!   changes the reference renderer's geometry but not LTC renders); `shape = "disk"` with
+//!   `center`, `normal` (a one-sided disk emits toward it), `radius`, `two_sided`;
+//!   `shape = "ellipse"` with `center`, `axis_u`, `axis_v` (semi-axis vectors, not parallel; a
+//!   one-sided ellipse emits toward `axis_u x axis_v`), `two_sided`; `shape = "sphere"` with
+//!   `center`, `radius`. Plus `color` and `intensity`. The polygon keys (`vertices`, `sides`,
+//!   `translation`, `rotation_deg`, `scale`) and `texture` are errors on them.
+//! - Textured quads: a polygon light of 4 vertices (`vertices` or `shape = "rectangle"`), convex,
+//!   may have `texture = "FILE"` (relative to the scene file's folder, like glTF paths): a PNG
+//!   (sRGB-encoded, decoded to linear), an EXR (linear) or a `.pltex` file of `polylight
+//!   prefilter`. Texture coordinate `(0, 0)` is at vertex 0, `(1, 0)` at vertex 1, `(1, 1)` at
+//!   vertex 2, `(0, 1)` at vertex 3 (after the winding fix of a mirroring scale), `v = 0` the
+//!   image's top row; the light emits `color * intensity * texel` ([`Light::texture`]). Seen
+//!   from the lit side of a one-sided quad, `u` along edge 0-1 to the right, counter-clockwise
+//!   winding makes `v` run upward: the image appears flipped vertically (store it flipped).
 //!
 //! ```toml
 //! [camera]
@@ -95,12 +115,14 @@
 //! ```
 //!
 //! The built-in [`Scene::default_scene`] and the files in the repository's `scenes/` folder
-//! (grazing, tiny, huge and many lights; glTF meshes and an emissive glTF panel in `mesh.toml`)
+//! (grazing, tiny, huge and many lights; glTF meshes and an emissive glTF panel in `mesh.toml`; every
+//! light shape and a textured quad in `shapes.toml`)
 //! are examples; a test parses every one.
 
 pub mod camera_ray;
 pub mod cpu;
 pub mod hdr_image;
+pub mod image_in;
 pub mod image_out;
 pub mod intersect;
 pub mod reference_render;
@@ -115,4 +137,7 @@ pub use intersect::{Hit, SceneGeometry};
 pub use reference_render::{
     ReferenceRender, ReferenceRenderError, ReferenceRenderer, ReferenceSettings, render_reference, write_reference_exr,
 };
-pub use scene::{Camera, Light, LightShape, Material, Object, Scene, SceneError, Shape, Transform, TriangleMesh};
+pub use scene::{
+    Camera, Light, LightShape, LightTexture, Material, Object, Scene, SceneError, Shape, ShapeLight, Transform,
+    TriangleMesh,
+};

@@ -1,5 +1,5 @@
-//! The ground-truth renderer: Monte Carlo direct lighting from the polygon lights, against which
-//! the LTC renderers are measured.
+//! The ground-truth renderer: Monte Carlo direct lighting from every light (polygons, textured
+//! quads and shape lights), against which the LTC renderers are measured.
 //!
 //! - **Same pixels as the LTC renderer.** One primary ray per pixel through its centre
 //!   ([`CameraRays`], [`SceneGeometry::intersect`]), so every hit point, normal and material is
@@ -9,7 +9,10 @@
 //!   channel, all from [`polylight_reference::ggx`] (not the core crate's GGX), and each light
 //!   clipped to the point's horizon, triangulated and area-sampled by
 //!   [`polylight_reference::PreparedLight`]. Emission is `color * intensity`, one- or two-sided
-//!   as the scene says.
+//!   as the scene says. A textured quad's emission is that times its original image, unfiltered
+//!   (bilinear between texel centres, [`polylight_reference::TextureImage`]), where the sample's
+//!   direction meets it. Shape lights (tubes, disks, ellipses, spheres) are sampled and hit by
+//!   [`polylight_reference::shapes::Prepared`] (area or cone sampling, ray-shape hits).
 //! - **Estimator.** Per pixel, per light, per sample: a cosine sample, a visible-normal sample
 //!   and a light sample combined by the balance heuristic (`estimator.rs` has the details).
 //!   The pixel's sample is the sum over lights.
@@ -35,11 +38,13 @@ use crate::intersect::SceneGeometry;
 use crate::{Hit, Scene};
 use accumulator::RgbAccumulator;
 use estimator::{LocalLight, ShadingPoint, iteration};
-use glam::DVec3;
-use polylight_reference::PreparedLight;
+use glam::{DMat3, DVec3};
+use polylight_reference::shapes::Prepared;
+use polylight_reference::{PreparedLight, TextureImage};
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use rayon::prelude::*;
+use std::sync::Arc;
 
 /// Which part of the reflected light to estimate.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -113,6 +118,22 @@ pub enum ReferenceRenderError {
         index: usize,
         /// The reference crate's reason.
         source: polylight_reference::ReferenceError,
+    },
+    /// The reference crate rejected a shape light.
+    #[error("shape light {index}: {source}")]
+    ShapeLight {
+        /// Index into [`Scene::shape_lights`].
+        index: usize,
+        /// The reference crate's reason.
+        source: polylight_reference::ReferenceError,
+    },
+    /// The reference crate rejected a textured light's image.
+    #[error("light[{index}].texture: {message}")]
+    Texture {
+        /// Index into [`Scene::lights`].
+        index: usize,
+        /// The reference crate's reason.
+        message: String,
     },
 }
 
@@ -215,6 +236,8 @@ pub struct ReferenceRenderer<'a> {
     geometry: SceneGeometry,
     rays: CameraRays,
     pixels: Vec<RgbAccumulator>,
+    /// Each polygon light's unfiltered texture (textured quads), by index.
+    textures: Vec<Option<Arc<TextureImage>>>,
     passes: u64,
     samples: u32,
     non_finite_samples: u64,
@@ -243,7 +266,25 @@ impl<'a> ReferenceRenderer<'a> {
             let local: Vec<DVec3> = light.vertices.iter().map(|v| *v - eye).collect();
             PreparedLight::new(&local, true).map_err(|source| ReferenceRenderError::Light { index, source })?;
         }
+        let textures = scene
+            .lights
+            .iter()
+            .enumerate()
+            .map(|(index, light)| {
+                let Some(texture) = &light.texture else { return Ok(None) };
+                let (w, h, texels) = texture.unfiltered();
+                let image = TextureImage::new(w, h, texels)
+                    .map_err(|e| ReferenceRenderError::Texture { index, message: e.to_string() })?;
+                Ok(Some(Arc::new(image)))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        for (index, light) in scene.shape_lights.iter().enumerate() {
+            // Seen from a point far from it, so that only an invalid shape fails.
+            let shape = reference_shape(&light.shape, DVec3::splat(1e3), DMat3::IDENTITY);
+            Prepared::new(&shape).map_err(|source| ReferenceRenderError::ShapeLight { index, source })?;
+        }
         Ok(Self {
+            textures,
             scene,
             settings: *settings,
             geometry: SceneGeometry::new(scene),
@@ -304,13 +345,26 @@ impl<'a> ReferenceRenderer<'a> {
             return (0, 0);
         };
         let mut failures = 0;
-        let mut lights = Vec::with_capacity(self.scene.lights.len());
-        for light in &self.scene.lights {
+        let mut lights = Vec::with_capacity(self.scene.lights.len() + self.scene.shape_lights.len());
+        for (light, texture) in self.scene.lights.iter().zip(&self.textures) {
             let local: Vec<DVec3> = light.vertices.iter().map(|v| point.local(*v - point.position)).collect();
             match PreparedLight::new(&local, light.two_sided) {
                 Ok(Some(prepared)) => {
-                    lights.push(LocalLight::new(prepared, local[0], point.local(light.normal()), light.radiance()));
+                    let normal = point.local(light.normal());
+                    match LocalLight::polygon(prepared, &local, normal, light.radiance(), texture.clone()) {
+                        Ok(local_light) => lights.push(local_light),
+                        Err(_) => failures += 1,
+                    }
                 }
+                Ok(None) => {}
+                Err(_) => failures += 1,
+            }
+        }
+        let rotation = DMat3::from_cols(point.axes[0], point.axes[1], point.axes[2]).transpose();
+        for light in &self.scene.shape_lights {
+            let shape = reference_shape(&light.shape, point.position, rotation);
+            match Prepared::new(&shape) {
+                Ok(Some(prepared)) => lights.push(LocalLight::shape(prepared, shape, light.radiance())),
                 Ok(None) => {}
                 Err(_) => failures += 1,
             }
@@ -375,6 +429,24 @@ impl<'a> ReferenceRenderer<'a> {
             non_finite_samples: self.non_finite_samples,
             light_failures: self.light_failures,
         }
+    }
+}
+
+/// The reference crate's description of a scene's shape light (the same surface, only its
+/// parameters copied), after the rigid motion `p -> rotation (p - origin)`.
+fn reference_shape(shape: &polylight::shape::Shape, origin: DVec3, rotation: DMat3) -> polylight_reference::Shape {
+    use polylight::shape::Shape as Core;
+    use polylight_reference::Shape as Ref;
+    let point = |p: DVec3| rotation * (p - origin);
+    match shape {
+        Core::Tube(t) => Ref::Tube { p0: point(t.p0()), p1: point(t.p1()), radius: t.radius(), caps: t.caps() },
+        Core::Ellipse(e) => Ref::Ellipse {
+            center: point(e.center()),
+            axis_u: rotation * e.axis_u(),
+            axis_v: rotation * e.axis_v(),
+            two_sided: e.sides() == polylight::Sides::Two,
+        },
+        Core::Sphere(s) => Ref::Sphere { center: point(s.center()), radius: s.radius() },
     }
 }
 

@@ -7,19 +7,23 @@ mod gltf_accessor;
 mod gltf_import;
 mod gltf_object;
 mod light;
+mod light_texture;
 mod material;
 mod mesh;
 mod object;
 mod raw;
+mod shape_light;
 mod source;
 mod transform;
 
 pub use camera::Camera;
 pub use error::SceneError;
 pub use light::{Light, LightShape};
+pub use light_texture::LightTexture;
 pub use material::Material;
 pub use mesh::TriangleMesh;
 pub use object::{Object, Shape};
+pub use shape_light::ShapeLight;
 pub use transform::Transform;
 
 use source::Source;
@@ -44,11 +48,15 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// Triangle meshes that [`Shape::Mesh`] objects index, in local space.
     pub meshes: Vec<TriangleMesh>,
+    /// Tube, disk, ellipse and sphere lights, in file order ([`Scene::lights`] holds the
+    /// polygon lights, textured or not).
+    pub shape_lights: Vec<ShapeLight>,
 }
 
 impl Scene {
     /// Reads and validates the scene file at `path`; errors name the path (as given), the line
-    /// and the field. glTF `path`s resolve relative to the scene file's folder.
+    /// and the field. glTF `path`s and light `texture` files resolve relative to the scene file's
+    /// folder.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SceneError> {
         let path = path.as_ref();
         let text =
@@ -56,13 +64,15 @@ impl Scene {
         Self::parse_in(&text, &path.display().to_string(), path.parent().unwrap_or(Path::new("")))
     }
 
-    /// Parses and validates scene text; `name` is the file name used in errors. glTF `path`s
-    /// resolve relative to the current directory (use [`Scene::parse_in`] to give a folder).
+    /// Parses and validates scene text; `name` is the file name used in errors. glTF `path`s and
+    /// light `texture` files resolve relative to the current directory (use [`Scene::parse_in`]
+    /// to give a folder).
     pub fn parse(text: &str, name: &str) -> Result<Self, SceneError> {
         Self::parse_in(text, name, Path::new(""))
     }
 
-    /// [`Scene::parse`] with glTF `path`s resolved relative to `base_dir`.
+    /// [`Scene::parse`] with glTF `path`s and light `texture` files resolved relative to
+    /// `base_dir`.
     pub fn parse_in(text: &str, name: &str, base_dir: &Path) -> Result<Self, SceneError> {
         let src = Source { name, text };
         let raw: raw::RawScene = toml::from_str(text).map_err(|e| src.toml_error(&e))?;
@@ -103,14 +113,18 @@ impl Scene {
                 }
             }
         }
-        let mut lights = raw
-            .light
-            .iter()
-            .enumerate()
-            .map(|(i, l)| Light::parse(&src, l.get_ref(), &format!("light[{i}]"), l.span()))
-            .collect::<Result<Vec<_>, _>>()?;
+        let (mut lights, mut shape_lights, mut textures) = (Vec::new(), Vec::new(), HashMap::new());
+        for (i, l) in raw.light.iter().enumerate() {
+            let (at, raw_light) = (format!("light[{i}]"), l.get_ref());
+            match raw_light.shape.as_ref().map(|s| *s.get_ref()) {
+                Some(kind) if kind.is_shape_light() => {
+                    shape_lights.push(ShapeLight::parse(&src, raw_light, kind, &at, l.span())?);
+                }
+                _ => lights.push(Light::parse(&src, raw_light, &at, l.span(), base_dir, &mut textures)?),
+            }
+        }
         lights.extend(emissive);
-        Ok(Self { camera, materials, objects, lights, meshes })
+        Ok(Self { camera, materials, objects, lights, meshes, shape_lights })
     }
 
     /// The built-in default scene ([`DEFAULT_SCENE_TOML`]): a glossy floor, three spheres of

@@ -90,6 +90,112 @@ fn floor_pixels_match_polylight_shade_and_misses_are_black() {
     assert!(checked > 200 && lit > 200 && missed >= W as usize, "checked {checked}, lit {lit}, missed {missed}");
 }
 
+/// The floor and panel scene with the panel replaced by `light` (a `[[light]]` table body).
+fn floor_with(light: &str) -> String {
+    let at = FLOOR_AND_PANEL.find("[[light]]").unwrap();
+    format!("{}[[light]]\n{light}\n", &FLOOR_AND_PANEL[..at])
+}
+
+/// Every shape light, rendered by `render_cpu` over the floor, against `polylight::shape::shade_shape`
+/// per channel at the floor points (the shape moved to each point's local frame by hand).
+#[test]
+fn floor_pixels_match_polylight_shade_shape_for_every_shape() {
+    use polylight::shape::{Shape, shade_shape};
+    let lights = [
+        "shape = \"tube\"\np0 = [-0.6, 1.5, -0.3]\np1 = [0.7, 1.8, 0.2]\nradius = 0.05\nintensity = 30",
+        "shape = \"tube\"\np0 = [-0.6, 0.3, -0.3]\np1 = [0.7, 1.2, -0.4]\nradius = 0.08\ncaps = true\nintensity = 20",
+        "shape = \"disk\"\ncenter = [0.3, 1.6, -0.2]\nnormal = [0.3, -1, 0.2]\nradius = 0.4\nintensity = 5\ncolor = [1, 0.5, 0.2]",
+        "shape = \"ellipse\"\ncenter = [0, 0.4, -1]\naxis_u = [0.8, 0, 0]\naxis_v = [0, 0.6, 0.1]\ntwo_sided = true\nintensity = 5",
+        "shape = \"sphere\"\ncenter = [-0.5, 0.5, 0.3]\nradius = 0.3\nintensity = 5",
+    ];
+    for text in lights {
+        let scene = Scene::parse(&floor_with(text), "floor.toml").unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!((scene.lights.len(), scene.shape_lights.len()), (0, 1));
+        let light = &scene.shape_lights[0];
+        let render = render_cpu(&scene, W, H);
+        assert_eq!(render.non_finite_pixels, 0);
+        let rays = CameraRays::new(&scene.camera, W, H);
+        let material = &scene.materials[0];
+        let (f0, diffuse_color) = (material.f0().to_array(), material.diffuse_color().to_array());
+        let mut lit = 0;
+        for y in 0..H {
+            for x in 0..W {
+                let ray = rays.ray(x, y);
+                let t = -ray.origin.y / ray.dir.y;
+                let p = ray.at(t);
+                if !(t > 0.0 && p.x.abs() <= 3.0 && p.z.abs() <= 3.0) {
+                    continue;
+                }
+                let frame = ShadingFrame::new(DVec3::Y, ray.origin - p).unwrap();
+                let local: Shape = light.shape.relative_to(p, frame.to_local_matrix());
+                let radiance = light.radiance().to_array();
+                let want = DVec3::from_array(std::array::from_fn(|c| {
+                    let s = shade_shape(LtcTable::ggx(), material.alpha(), f0[c], frame.local_view(), &local);
+                    radiance[c] * (diffuse_color[c] * s.diffuse + s.specular)
+                }));
+                let got = DVec3::from_array(render.image.pixel(x, y).map(f64::from));
+                // f32 output: half an ulp, 6e-8 relative.
+                let err = (got - want).abs().max_element();
+                assert!(err <= 1e-6 * want.max_element().max(1e-3), "{text}: pixel ({x}, {y}): {got} vs {want}");
+                lit += usize::from(want.min_element() > 1e-3);
+            }
+        }
+        assert!(lit > 200, "{text}: {lit} lit pixels");
+    }
+}
+
+/// A quad with a constant-colour texture shades exactly as the untextured quad of that colour
+/// (polylight::texture's guarantee, through the renderer's textured path), and a two-colour
+/// texture puts each colour where its half of the light is.
+#[test]
+fn textured_quads_shade_with_their_texture() {
+    use polylight_render::cpu::render_cpu_scalar;
+    let dir = tempfile::tempdir().unwrap();
+    // sRGB 188 is linear 0.50289; 0 and 255 are exact.
+    image::RgbImage::from_pixel(4, 4, image::Rgb([255, 188, 0])).save(dir.path().join("flat.png")).unwrap();
+    let halves = image::RgbImage::from_fn(8, 8, |x, _| image::Rgb(if x < 4 { [255, 0, 0] } else { [0, 0, 255] }));
+    halves.save(dir.path().join("halves.png")).unwrap();
+    let parse = |text: &str| Scene::parse_in(text, "floor.toml", dir.path()).unwrap_or_else(|e| panic!("{e}"));
+    let panel = &FLOOR_AND_PANEL[FLOOR_AND_PANEL.find("shape = \"rectangle\"").unwrap()..];
+    let panel = panel.replace("color = [1, 0.9, 0.7]\n", "");
+    let textured = parse(&floor_with(&format!("{panel}texture = \"flat.png\"")));
+    let srgb_188 = ((188.0 / 255.0 + 0.055) / 1.055f64).powf(2.4) as f32;
+    let plain = parse(&floor_with(&format!("{panel}color = [1, {}, 0]", f64::from(srgb_188))));
+    let (a, b) = (render_cpu_scalar(&textured, W, H), render_cpu_scalar(&plain, W, H));
+    let mut lit = 0;
+    for (p, q) in a.image.pixels.iter().zip(&b.image.pixels) {
+        for c in 0..3 {
+            assert!((p[c] - q[c]).abs() <= 1e-6 * q[c].abs().max(1e-3), "{p:?} vs {q:?}");
+        }
+        lit += usize::from(q[0] > 1e-3);
+    }
+    assert!(lit > 200, "{lit}");
+    // u runs along the rectangle's local x (vertex 0 at local (-1, -1), vertex 1 at (1, -1)):
+    // with rotation_deg = [90, 0, 0] that is world x, so red lights the floor at smaller x.
+    // Low and wide, so that the floor under it sees a sharp footprint.
+    let low = "shape = \"rectangle\"\ntranslation = [0, 0.3, 0]\nrotation_deg = [90, 0, 0]\nscale = [1.5, 1.5, 1]\nintensity = 5";
+    let halves = parse(&floor_with(&format!("{low}\ntexture = \"halves.png\"")));
+    let render = render_cpu(&halves, W, H);
+    let rays = CameraRays::new(&halves.camera, W, H);
+    // The lookup is blurred, so the floor is purple near the middle: compare the red share of
+    // the two sides.
+    let (mut left, mut right) = ([0.0f64; 2], [0.0f64; 2]);
+    for y in 0..H {
+        for x in 0..W {
+            let ray = rays.ray(x, y);
+            let p = ray.at(-ray.origin.y / ray.dir.y);
+            let [r, _, blue] = render.image.pixel(x, y).map(f64::from);
+            let side = if p.x < 0.0 { &mut left } else { &mut right };
+            if p.z.abs() < 3.0 && p.x.abs() < 3.0 {
+                side[0] += r;
+                side[1] += blue;
+            }
+        }
+    }
+    let (red_left, red_right) = (left[0] / (left[0] + left[1]), right[0] / (right[0] + right[1]));
+    assert!(red_left > red_right + 0.05, "red share left {red_left:.3}, right {red_right:.3}");
+}
+
 #[test]
 fn a_one_sided_light_seen_from_behind_contributes_nothing() {
     // Light A: the panel. Light B: a world-space quad at y = 1.5, lit side down (clockwise seen
@@ -304,7 +410,11 @@ mod kernel {
         let albedo = material.f0() * f64::from(entry.norm) + (DVec3::ONE - material.f0()) * f64::from(entry.fresnel);
         let p = hit.position - eye;
         let mut tol = DVec3::ZERO;
-        for light in &scene.lights {
+        // Textured quads and shape lights are not in the f32 kernel: render_cpu adds them in f64
+        // (shade_point's own calls, and the shape lights' f64 lanes of the same math, within
+        // 1e-9 relative: tests/simd_shapes.rs), so they add only the final f32 rounding (in the
+        // caller's `want.abs() * 1e-6`).
+        for light in scene.lights.iter().filter(|l| l.texture.is_none()) {
             let h = (hit.position - light.vertices[0]).dot(light.normal()).abs();
             let reach = light.vertices.iter().map(|v| (*v - eye).length()).fold(0.0, f64::max) + p.length();
             let nearest = light.vertices.iter().map(|v| v.distance(hit.position)).fold(f64::INFINITY, f64::min);
@@ -465,6 +575,44 @@ mod kernel {
             }
         }
         assert!(lit > (w * h / 2) as usize, "{lit} lit pixels");
+    }
+
+    /// `render_cpu` against `render_cpu_scalar` on `scenes/shapes.toml` (one light of every
+    /// shape, a textured quad and a plain quad): every pixel within the kernel's tolerance for
+    /// the plain quad, the rest exact but for f32 rounding; and the shape lights do light it.
+    #[test]
+    fn shapes_scene_matches_the_scalar_renderer() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/shapes.toml");
+        let scene = Scene::load(path).unwrap_or_else(|e| panic!("{e}"));
+        let (w, h) = (160, 90);
+        let (fast, slow) = (render_cpu(&scene, w, h), render_cpu_scalar(&scene, w, h));
+        assert_eq!((fast.non_finite_pixels, slow.non_finite_pixels), (0, 0));
+        let rays = CameraRays::new(&scene.camera, w, h);
+        let geometry = SceneGeometry::new(&scene);
+        let mut polygons_only = scene.clone();
+        polygons_only.shape_lights.clear();
+        polygons_only.lights.retain(|l| l.texture.is_none());
+        let (mut lit, mut brighter) = (0, 0);
+        for y in 0..h {
+            for x in 0..w {
+                let (got, want) = (fast.image.pixel(x, y), slow.image.pixel(x, y));
+                let (got, want) = (DVec3::from_array(got.map(f64::from)), DVec3::from_array(want.map(f64::from)));
+                let ray = rays.ray(x, y);
+                let hit = geometry.intersect(&ray);
+                let tol = match hit {
+                    Some(hit) => tolerance(&scene, &hit, ray.origin) + want.abs() * 1e-6,
+                    None => DVec3::ZERO,
+                };
+                assert!((got - want).abs().cmple(tol).all(), "pixel ({x}, {y}): {got} vs {want}, tolerance {tol}");
+                lit += usize::from(want.max_element() > 0.01);
+                if let Some(hit) = hit {
+                    let plain = shade_point(&polygons_only, LtcTable::ggx(), &hit, ray.origin);
+                    brighter += usize::from(want.max_element() > 2.0 * plain.max_element() + 1e-3);
+                }
+            }
+        }
+        assert!(lit > (w * h / 2) as usize, "{lit} lit pixels");
+        assert!(brighter > (w * h / 4) as usize, "the shape and textured lights light {brighter} pixels");
     }
 
     /// Degenerate lanes give finite, non-negative radiance and no non-finite count: views at

@@ -369,3 +369,118 @@ fn ltc_is_close_to_the_reference_on_the_default_scene_long() {
     assert!(mean < 0.05, "mean relative error {mean}");
     assert!(p90 < 0.12, "p90 relative error {p90}");
 }
+
+/// `scenes/shapes.toml` keeping only the light `keep` (an index over the polygon lights, then
+/// the shape lights), or every light for `None`.
+fn shapes_scene(keep: Option<usize>) -> Scene {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/shapes.toml");
+    let mut scene = Scene::load(path).unwrap_or_else(|e| panic!("{e}"));
+    if let Some(k) = keep {
+        let polygons = scene.lights.len();
+        let mut i = 0;
+        scene.lights.retain(|_| (i == k, i += 1).0);
+        let mut j = polygons;
+        scene.shape_lights.retain(|_| (j == k, j += 1).0);
+    }
+    scene
+}
+
+/// LTC (the CPU renderer) against the Monte Carlo reference on the shapes scene, light by light
+/// and all together: the median relative error (as `polylight compare` measures it) over the
+/// pixels each light visibly lights. Returns (name, median, p90, reference noise median).
+fn shapes_against_reference(width: u32, height: u32, spp: u32) -> Vec<(String, f64, f64, f64)> {
+    let full = shapes_scene(None);
+    let names: Vec<String> = full
+        .lights
+        .iter()
+        .map(|l| if l.texture.is_some() { "textured quad".to_owned() } else { "quad".to_owned() })
+        .chain(full.shape_lights.iter().map(|l| match l.shape {
+            polylight::shape::Shape::Tube(t) if t.caps() => "capped tube".to_owned(),
+            polylight::shape::Shape::Tube(_) => "open tube".to_owned(),
+            polylight::shape::Shape::Ellipse(e) if (e.axis_u().length() - e.axis_v().length()).abs() < 1e-12 => {
+                "disk".to_owned()
+            }
+            polylight::shape::Shape::Ellipse(_) => "ellipse".to_owned(),
+            polylight::shape::Shape::Sphere(_) => "sphere".to_owned(),
+        }))
+        .collect();
+    let mut out = Vec::new();
+    for keep in (0..names.len()).map(Some).chain([None]) {
+        let scene = shapes_scene(keep);
+        // The textured quad's and the tubes' references are the noisiest (the texture's lead
+        // lines and colours vary per sample; a tube's light samples vary in distance and angle):
+        // four times the samples halve their noise, so their bounds (median + 3x noise) stay
+        // tight enough to catch a 10% error.
+        let four_times = keep.is_some_and(|k| match k.checked_sub(full.lights.len()) {
+            None => full.lights[k].texture.is_some(),
+            Some(s) => matches!(full.shape_lights[s].shape, polylight::shape::Shape::Tube(_)),
+        });
+        let samples_per_pixel = if four_times { 4 * spp } else { spp };
+        let settings = ReferenceSettings { width, height, samples_per_pixel, ..ReferenceSettings::default() };
+        let reference = render_reference(&scene, &settings, |_| {}).unwrap();
+        assert_eq!((reference.non_finite_samples, reference.light_failures), (0, 0));
+        let ltc = render_cpu(&scene, width, height);
+        assert_eq!(ltc.non_finite_pixels, 0);
+        let pixels = significant(&reference.mean);
+        let rel = pick(&relative_errors(&ltc.image, &reference.mean), &pixels);
+        let eps = 1e-3 * mean_luminance(&reference.mean);
+        let noise: Vec<f64> = pixels
+            .iter()
+            .map(|&i| {
+                let (m, v) = (reference.mean.pixels[i], reference.variance.pixels[i]);
+                (0..3).map(|c| f64::from(v[c]).sqrt() / f64::from(m[c]).max(eps)).sum::<f64>() / 3.0
+            })
+            .collect();
+        let median = |mut v: Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        let (_, p90) = mean_p90(rel.clone());
+        let name = keep.map_or("all".to_owned(), |k| names[k].clone());
+        let (m, n) = (median(rel), median(noise));
+        eprintln!(
+            "{name}: {} pixels, LTC relative error median {m:.4}, p90 {p90:.4}; reference noise median {n:.4}",
+            pixels.len()
+        );
+        out.push((name, m, p90, n));
+    }
+    out
+}
+
+/// Bound on the median per-pixel relative error of LTC against the reference, per light of
+/// the shapes scene: `bound = m + 3 n`, rounded up, with `m` the median error and `n` the
+/// reference's noise median (relative standard error of the mean) measured by this test at
+/// 48x27, 1024 spp (4096 for the textured quad and the tubes), seed 0; the test is
+/// deterministic (per-pixel seeds), so the margin `3 n` is for changes to either renderer that
+/// move the reference's samples (different sampling, seeds) but stay correct. Measured (m, n):
+/// quad (0.0050, 0.0056), textured quad (0.0903, 0.0218), open tube (0.0157, 0.0203), capped
+/// tube (0.0202, 0.0220), disk (0.0025, 0.0045), ellipse (0.0097, 0.0093), sphere (0.0029,
+/// 0.0015), all together at 1024 spp (0.0235, 0.0285). Scaling the LTC image by 0.9 fails every
+/// light's bound but the textured quad's (its 9% prefiltering error partly cancels the scale)
+/// and the whole scene's (whose noise is the tubes').
+const SHAPE_MEDIAN_BOUNDS: [(&str, f64); 8] = [
+    ("quad", 0.022),
+    ("textured quad", 0.156),
+    ("open tube", 0.077),
+    ("capped tube", 0.087),
+    ("disk", 0.016),
+    ("ellipse", 0.038),
+    ("sphere", 0.008),
+    ("all", 0.110),
+];
+
+#[test]
+fn ltc_is_close_to_the_reference_on_the_shapes_scene() {
+    let results = shapes_against_reference(48, 27, 1024);
+    let mut failures = Vec::new();
+    for (name, median, _, noise) in &results {
+        let bound = SHAPE_MEDIAN_BOUNDS.iter().find(|b| b.0 == name).unwrap_or_else(|| panic!("no bound for {name}")).1;
+        // The comparison must measure LTC, not the reference's noise.
+        assert!(*noise < bound / 3.0, "{name}: reference noise {noise} not well below the bound {bound}");
+        if *median > bound {
+            failures.push(format!("{name}: median relative error {median:.4} above {bound}"));
+        }
+    }
+    assert_eq!(results.len(), SHAPE_MEDIAN_BOUNDS.len(), "one light of each kind, and all together");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

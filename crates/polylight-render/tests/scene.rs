@@ -203,8 +203,8 @@ fn out_of_range_values_are_rejected() {
 fn unknown_key_is_rejected() {
     let text = BASE.replace("fov_y_deg = 40", "fov_y_deg = 40\nfov = 40");
     expect_error(&text, "fov = 40", "camera.fov", "unknown field `fov`");
-    let text = format!("{BASE}\n[[light]]\nshape = \"triangle\"\nintensity = 1\nradius = 2\n");
-    expect_error(&text, "radius", "light[0].radius", "unknown field `radius`");
+    let text = format!("{BASE}\n[[light]]\nshape = \"triangle\"\nintensity = 1\nwidth = 2\n");
+    expect_error(&text, "width", "light[0].width", "unknown field `width`");
     let text = format!("{BASE}\n[[lights]]\nshape = \"triangle\"\n");
     expect_error(&text, "[[lights]]", "lights", "unknown field `lights`");
 }
@@ -256,4 +256,172 @@ fn the_crate_docs_example_parses() {
     let scene = Scene::parse(&lines[start..end].join("\n"), "lib.rs example").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(scene.lights.len(), 2);
     assert!(close(scene.lights[0].normal(), DVec3::NEG_Y) && close(scene.lights[1].normal(), DVec3::Z));
+}
+
+/// A scene with one `[[light]]` table of `body` appended to [`BASE`].
+fn with_light(body: &str) -> String {
+    format!("{BASE}\n[[light]]\nintensity = 1\n{body}\n")
+}
+
+#[test]
+fn shape_lights_parse_into_world_space_shapes() {
+    use polylight::shape::Shape as CoreShape;
+    let text = format!(
+        "{}{}{}{}",
+        with_light(
+            "shape = \"tube\"\np0 = [-1, 2, 0]\np1 = [1, 2, 0]\nradius = 0.05\ncaps = true\ncolor = [1, 0.5, 0.25]"
+        ),
+        "\n[[light]]\nshape = \"disk\"\ncenter = [0, 2, 1]\nnormal = [0, -1, 0]\nradius = 0.3\nintensity = 2\n",
+        "\n[[light]]\nshape = \"ellipse\"\ncenter = [0, 1, -1]\naxis_u = [0.5, 0, 0]\naxis_v = [0, 0.2, 0]\n\
+         two_sided = true\nintensity = 3\n",
+        "\n[[light]]\nshape = \"sphere\"\ncenter = [2, 1, 0]\nradius = 0.25\nintensity = 4\n\
+         \n[[light]]\nshape = \"triangle\"\nintensity = 1\n",
+    );
+    let scene = Scene::parse(&text, "t.toml").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.lights.len(), 1, "only the triangle is a polygon light");
+    assert_eq!(scene.shape_lights.len(), 4);
+    let [tube, disk, ellipse, sphere] = &scene.shape_lights[..] else { unreachable!() };
+    let CoreShape::Tube(t) = tube.shape else { panic!("{tube:?}") };
+    assert!(close(t.p0(), DVec3::new(-1.0, 2.0, 0.0)) && close(t.p1(), DVec3::new(1.0, 2.0, 0.0)));
+    assert!(t.caps() && (t.radius() - 0.05).abs() < 1e-15);
+    assert!(close(tube.radiance(), DVec3::new(1.0, 0.5, 0.25)));
+    let CoreShape::Ellipse(d) = disk.shape else { panic!("{disk:?}") };
+    assert!(close(d.axis_u().cross(d.axis_v()).normalize(), DVec3::NEG_Y), "emits toward normal");
+    assert!((d.axis_u().length() - 0.3).abs() < 1e-12 && d.sides() == polylight::Sides::One);
+    let CoreShape::Ellipse(e) = ellipse.shape else { panic!("{ellipse:?}") };
+    assert!(close(e.axis_u(), DVec3::new(0.5, 0.0, 0.0)) && e.sides() == polylight::Sides::Two);
+    let CoreShape::Sphere(s) = sphere.shape else { panic!("{sphere:?}") };
+    assert!(close(s.center(), DVec3::new(2.0, 1.0, 0.0)) && sphere.intensity == 4.0);
+}
+
+#[test]
+fn invalid_shape_lights_name_the_field() {
+    let tube = "shape = \"tube\"\np0 = [0, 1, 0]\np1 = [1, 1, 0]";
+    expect_error(&with_light(&format!("{tube}\nradius = 0")), "radius", "light[0].radius", "finite and positive");
+    expect_error(&with_light(&format!("{tube}\nradius = nan")), "radius", "light[0].radius", "must be finite");
+    expect_error(
+        &with_light("shape = \"tube\"\np0 = [0, 1, 0]\np1 = [0, 1, 0]\nradius = 0.1"),
+        "p1 =",
+        "light[0].p1",
+        "no length",
+    );
+    expect_error(
+        &with_light("shape = \"tube\"\np0 = [0, nan, 0]\np1 = [1, 1, 0]\nradius = 0.1"),
+        "p0 =",
+        "light[0].p0",
+        "must be finite",
+    );
+    expect_error(
+        &with_light(&format!("{tube}\nradius = 0.1\ntranslation = [0, 1, 0]")),
+        "translation",
+        "light[0].translation",
+        "not for shape = \"tube\"",
+    );
+    expect_error(
+        &with_light(&format!("{tube}\nradius = 0.1\nscale = [1, 1, 1]")),
+        "scale = [1, 1, 1]",
+        "light[0].scale",
+        "world-space",
+    );
+    expect_error(&with_light(tube), "[[light]]", "light[0].radius", "needs `radius`");
+    expect_error(
+        &with_light(&format!("{tube}\nradius = 0.1\ncenter = [0, 0, 0]")),
+        "center",
+        "light[0].center",
+        "not for shape = \"tube\"",
+    );
+    expect_error(
+        &with_light(&format!("{tube}\nradius = 0.1\ntwo_sided = true")),
+        "two_sided",
+        "light[0].two_sided",
+        "not for shape",
+    );
+    expect_error(
+        &with_light("shape = \"ellipse\"\ncenter = [0, 1, 0]\naxis_u = [1, 0, 0]\naxis_v = [2, 0, 0]"),
+        "axis_v",
+        "light[0].axis_v",
+        "parallel",
+    );
+    expect_error(
+        &with_light("shape = \"disk\"\ncenter = [0, 1, 0]\nnormal = [0, 0, 0]\nradius = 1"),
+        "normal",
+        "light[0].normal",
+        "zero length",
+    );
+    expect_error(
+        &with_light("shape = \"sphere\"\ncenter = [0, 1, 0]\nradius = -1"),
+        "radius",
+        "light[0].radius",
+        "finite and positive",
+    );
+    expect_error(
+        &with_light("shape = \"sphere\"\ncenter = [0, 1, 0]\nradius = 1\ntexture = \"glass.png\""),
+        "texture",
+        "light[0].texture",
+        "only a quad light",
+    );
+    expect_error(
+        &with_light("shape = \"sphere\"\nvertices = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]\nradius = 1"),
+        "vertices",
+        "light[0].vertices",
+        "not for shape = \"sphere\"",
+    );
+    // Shape keys on a polygon light.
+    expect_error(
+        &with_light("shape = \"rectangle\"\nradius = 2"),
+        "radius",
+        "light[0].radius",
+        "only for shape = \"tube\"",
+    );
+}
+
+/// Writes a 2x2 sRGB PNG (red, green / blue, white) into a fresh folder.
+fn texture_dir() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let image = image::RgbImage::from_raw(2, 2, vec![255, 0, 0, 0, 255, 0, 0, 0, 255, 188, 188, 188]).unwrap();
+    image.save(dir.path().join("glass.png")).unwrap();
+    std::fs::write(dir.path().join("broken.png"), b"\x89PNG\r\n\x1a\nnot really").unwrap();
+    dir
+}
+
+#[test]
+fn textured_quads_load_their_texture_relative_to_the_scene() {
+    let dir = texture_dir();
+    let text = format!(
+        "{}\n[[light]]\nshape = \"rectangle\"\ntexture = \"glass.png\"\nintensity = 2\n",
+        with_light("vertices = [[0, 1, 0], [1, 1, 0], [1, 2, 0], [0, 2, 0]]\ntexture = \"glass.png\"")
+    );
+    let path = dir.path().join("scene.toml");
+    std::fs::write(&path, &text).unwrap();
+    let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let (a, b) = (scene.lights[0].texture.as_ref().unwrap(), scene.lights[1].texture.as_ref().unwrap());
+    assert_eq!(a.path, "glass.png");
+    assert!(std::sync::Arc::ptr_eq(&a.texture, &b.texture), "one file, loaded once");
+    let (width, height, texels) = a.unfiltered();
+    assert_eq!((width, height), (2, 2));
+    // sRGB 255 -> 1, 0 -> 0, 188 -> 0.5029 (IEC 61966-2-1).
+    assert_eq!(texels[0], [1.0, 0.0, 0.0]);
+    assert_eq!(texels[2], [0.0, 0.0, 1.0]);
+    assert!((texels[3][0] - 0.502_886).abs() < 1e-5, "{:?}", texels[3]);
+}
+
+#[test]
+fn invalid_textures_name_the_field_and_file() {
+    let dir = texture_dir();
+    let parse = |body: &str| {
+        let text = with_light(body);
+        (Scene::parse_in(&text, "scenes/bad.toml", dir.path()).expect_err("should be rejected"), text)
+    };
+    let check = |body: &str, message: &str| {
+        let (err, text) = parse(body);
+        let shown = err.to_string();
+        assert_eq!(err.field(), Some("light[0].texture"), "{shown}");
+        assert_eq!(err.line(), Some(line_of(&text, "texture")), "{shown}");
+        assert!(shown.contains(message), "{shown:?} should mention {message:?}");
+    };
+    check("shape = \"triangle\"\ntexture = \"glass.png\"", "quad of 4 vertices, this polygon has 3");
+    check("vertices = [[0, 1, 0], [1, 1, 0], [0.2, 1.2, 0], [0, 2, 0]]\ntexture = \"glass.png\"", "must be convex");
+    check("shape = \"rectangle\"\ntexture = \"missing.png\"", "missing.png");
+    check("shape = \"rectangle\"\ntexture = \"broken.png\"", "broken.png");
+    check("shape = \"rectangle\"\ntexture = \"broken.png\"", "not a readable PNG");
 }

@@ -320,7 +320,8 @@ impl AccuracyReport {
 
 /// Runs the accuracy comparison of `table` (and `published`, if given) on `configs`, with
 /// `samples` reference samples per technique and reference seeds derived from `seed` and each
-/// config's index. Parallel over configs (rayon); deterministic.
+/// config's index. Parallel over configs (rayon); deterministic. The same as
+/// [`reference_outcomes`] then [`score`].
 #[must_use]
 pub fn run_accuracy(
     table: &LtcTable,
@@ -330,8 +331,42 @@ pub fn run_accuracy(
     seed: u64,
 ) -> AccuracyReport {
     let start = Instant::now();
+    let references = reference_outcomes(configs, samples, seed);
+    let mut report = score(table, published, configs, &references, samples, seed);
+    report.elapsed = start.elapsed();
+    report
+}
+
+/// The ground-truth half of [`run_accuracy`] (the slow part): each config's reference specular,
+/// albedo, diffuse quadrature and status, with `ours`, `published` and `diffuse` left at 0 /
+/// `None`. [`score`] then judges any number of tables against them.
+#[must_use]
+pub fn reference_outcomes(configs: &[Config], samples: u32, seed: u64) -> Vec<ConfigOutcome> {
+    configs.par_iter().map(|c| reference_outcome(c, samples, mix(seed, c.index as u64))).collect()
+}
+
+/// The table half of [`run_accuracy`]: shades every config with `table` (and `published`)
+/// against `references` (from [`reference_outcomes`] for the same `configs`, `samples` and
+/// `seed`, which the report records) and builds the bucket statistics.
+///
+/// # Panics
+/// If `references` does not hold one outcome per config, in config order.
+#[must_use]
+pub fn score(
+    table: &LtcTable,
+    published: Option<&LtcTable>,
+    configs: &[Config],
+    references: &[ConfigOutcome],
+    samples: u32,
+    seed: u64,
+) -> AccuracyReport {
+    let start = Instant::now();
+    assert!(
+        references.len() == configs.len() && references.iter().zip(configs).all(|(r, c)| r.index == c.index),
+        "references do not match the configs"
+    );
     let outcomes: Vec<ConfigOutcome> =
-        configs.par_iter().map(|c| evaluate(c, table, published, samples, mix(seed, c.index as u64))).collect();
+        configs.par_iter().zip(references).map(|(c, r)| shade_outcome(c, r.clone(), table, published)).collect();
 
     let compared: Vec<&ConfigOutcome> = outcomes.iter().filter(|o| o.status == Status::Compared).collect();
     let row = |name: String, alpha: Option<usize>, view: Option<usize>, keep: &dyn Fn(&ConfigOutcome) -> bool| {
@@ -412,7 +447,7 @@ pub fn table_fingerprint(table: &LtcTable) -> u64 {
     h
 }
 
-fn evaluate(config: &Config, table: &LtcTable, published: Option<&LtcTable>, samples: u32, seed: u64) -> ConfigOutcome {
+fn reference_outcome(config: &Config, samples: u32, seed: u64) -> ConfigOutcome {
     let mut outcome = ConfigOutcome {
         index: config.index,
         description: config.to_string(),
@@ -427,13 +462,10 @@ fn evaluate(config: &Config, table: &LtcTable, published: Option<&LtcTable>, sam
         diffuse_quadrature: 0.0,
         status: Status::Compared,
     };
-    let polygon = match config.polygon() {
-        Ok(p) => p,
-        Err(e) => {
-            outcome.status = Status::Invalid(format!("polylight rejects the light: {e}"));
-            return outcome;
-        }
-    };
+    if let Err(e) = config.polygon() {
+        outcome.status = Status::Invalid(format!("polylight rejects the light: {e}"));
+        return outcome;
+    }
     let reference = specular_mis(&config.query(), samples, seed).and_then(|r| {
         // VNDF sampling of the albedo: weights F G2 / G1 in [0, 1], a quarter of the samples
         // is plenty for the coverage, which is only used to group configs.
@@ -448,13 +480,8 @@ fn evaluate(config: &Config, table: &LtcTable, published: Option<&LtcTable>, sam
         }
     };
     outcome.albedo = albedo;
-    let ours = shade(table, config.alpha, config.f0, config.view, &polygon, config.sides());
     outcome.reference = reference;
-    outcome.ours = ours.specular;
-    outcome.diffuse = ours.diffuse;
     outcome.diffuse_quadrature = quadrature;
-    outcome.published =
-        published.map(|t| shade(t, config.alpha, config.f0, config.view, &polygon, config.sides()).specular);
     // The reference crate never returns NaN, so plain comparisons decide.
     outcome.status = if reference.mean < REFERENCE_FLOOR {
         Status::BelowFloor
@@ -463,6 +490,26 @@ fn evaluate(config: &Config, table: &LtcTable, published: Option<&LtcTable>, sam
     } else {
         Status::Compared
     };
+    outcome
+}
+
+/// Fills in the shading of `table` (and `published`) into a [`reference_outcome`].
+fn shade_outcome(
+    config: &Config,
+    mut outcome: ConfigOutcome,
+    table: &LtcTable,
+    published: Option<&LtcTable>,
+) -> ConfigOutcome {
+    // An invalid polygon was recorded by the reference half.
+    let Ok(polygon) = config.polygon() else { return outcome };
+    if matches!(outcome.status, Status::Invalid(_)) {
+        return outcome;
+    }
+    let ours = shade(table, config.alpha, config.f0, config.view, &polygon, config.sides());
+    outcome.ours = ours.specular;
+    outcome.diffuse = ours.diffuse;
+    outcome.published =
+        published.map(|t| shade(t, config.alpha, config.f0, config.view, &polygon, config.sides()).specular);
     outcome
 }
 

@@ -20,7 +20,9 @@ pub mod configs;
 pub mod horizon_leak;
 pub mod published;
 
-pub use accuracy::{AccuracyReport, BucketRow, ConfigOutcome, ErrorStats, Status, run_accuracy};
+pub use accuracy::{
+    AccuracyReport, BucketRow, ConfigOutcome, ErrorStats, Status, reference_outcomes, run_accuracy, score,
+};
 pub use configs::{Config, Placement, generate_configs};
 pub use horizon_leak::{LeakConfig, LeakReport, Treatment, generate_leak_configs, run_leak};
 pub use published::{PublishedTableError, load_published_table, published_table_path};

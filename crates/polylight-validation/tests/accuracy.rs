@@ -3,10 +3,15 @@
 //!
 //! What holds, measured on the thorough set (1440 configs, 2^21 samples per technique): overall
 //! median and p90 relative error strictly below the published table's (5.02% vs 7.47%, 0.67x;
-//! 59.9% vs 69.8%, 0.86x); every bucket's median strictly below (0.63x-0.97x); every bucket's
+//! 59.6% vs 69.8%, 0.85x); every bucket's median strictly below (0.64x-0.97x); every bucket's
 //! p90 below or equal except one, alpha 0.1-0.4 beyond 80 degrees (93.8% vs 91.2%, 1.03x, where
 //! both tables miss most of the light of lights hugging the horizon). The thorough test asserts
 //! exactly that, with the one p90 allowed up to `TIE_P90` as a regression guard.
+//!
+//! Per-bucket p90s of about 150 configs are noisy: on an independent set (seed 2, 1440 configs,
+//! 2^20 samples; `examples/accuracy_cached.rs`) the same table's bucket ratios move by up to
+//! 0.3 (alpha 0.1-0.4 at 60-80 degrees p90 0.90x on seed 1, 0.60x on seed 2), and its overall
+//! median is 0.73x, p90 0.87x, with alpha < 0.1 below 60 degrees at 1.05x p90.
 //!
 //! The default suite (20 configs per cell) is too small for per-bucket medians to be stable, so
 //! it asserts the overall comparison, the diffuse and noise checks, and prints the report.

@@ -13,7 +13,7 @@ use crate::present::{PresentParams, Presenter};
 use crate::reference_worker::ReferenceWorker;
 use crate::scene_toml;
 use crate::script::Step;
-use crate::session::{Action, Mode, Session};
+use crate::session::{Action, Clipping, Mode, Session};
 use polylight_gpu::{GpuFrame, GpuRenderer};
 use polylight_render::HdrImage;
 use std::collections::VecDeque;
@@ -250,9 +250,13 @@ impl App {
             }
             Request::SaveScene => {
                 let path = self.panel.scene_path.clone();
-                scene_toml::save(&self.session.scene_for_render(), Path::new(&path))
-                    .map(|()| format!("saved {path}"))
-                    .map_err(|e| e.to_string())
+                scene_toml::save_from(
+                    &self.session.scene_for_render(),
+                    Path::new(&path),
+                    self.options.scene_dir.as_deref(),
+                )
+                .map(|()| format!("saved {path}"))
+                .map_err(|e| e.to_string())
             }
         };
         self.panel.status = match result {
@@ -309,7 +313,11 @@ impl App {
             gfx.presenter.set_ltc_view(&gfx.device, frame.radiance_view(), w, h);
             self.ltc_frame = Some(frame);
         }
-        let frame = self.ltc_frame.as_ref().ok_or_else(|| ViewerError::Start("no frame".into()))?;
+        let frame = self.ltc_frame.as_mut().ok_or_else(|| ViewerError::Start("no frame".into()))?;
+        frame.set_horizon(match self.session.clipping {
+            Clipping::Exact => polylight::Horizon::Clip,
+            Clipping::Sphere => polylight::Horizon::SphereApproximation,
+        });
         frame.draw().map_err(err)?;
         if self.ltc_key.is_some_and(|k| (k.1, k.2) != (w, h)) {
             self.worker.stop();
@@ -407,7 +415,7 @@ impl App {
                     println!("polylight view: saved {}", p.display());
                 }
                 Step::SaveScene(p) => {
-                    scene_toml::save(&self.session.scene_for_render(), &p)
+                    scene_toml::save_from(&self.session.scene_for_render(), &p, self.options.scene_dir.as_deref())
                         .map_err(|e| ViewerError::Script(e.to_string()))?;
                     println!("polylight view: saved {}", p.display());
                 }

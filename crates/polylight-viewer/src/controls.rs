@@ -7,9 +7,9 @@
 //!   its centroid; ctrl + right drag rotates it (horizontal: about the camera's up axis,
 //!   vertical: about its right axis); ctrl + wheel scales it.
 
-use crate::light_edit::centroid;
-use crate::picking::pick_light;
+use crate::picking::{pick_light, ray_light};
 use crate::session::{Action, Selection, Session};
+use crate::shape_edit::pick_shape_light;
 
 /// Degrees of light rotation per pixel of ctrl + right drag.
 const ROTATE_DEGREES_PER_PIXEL: f64 = 0.4;
@@ -61,7 +61,7 @@ impl Mouse {
         self.cursor = (x, y);
         let Some((button, _, travel)) = &mut self.pressed else { return Vec::new() };
         *travel += dx.abs() + dy.abs();
-        let light = session.selected_light().is_some();
+        let light = session.selected_light_centre().is_some();
         match (*button, self.modifiers) {
             (Button::Left, Modifiers { ctrl: true, .. }) if light => move_light(session, dx, dy, view),
             (Button::Right, Modifiers { ctrl: true, .. }) if light => {
@@ -90,16 +90,23 @@ impl Mouse {
         }
         let (x, y) = self.cursor;
         let dir = session.camera.ray_direction(x, y, view.0, view.1);
-        let selection = pick_light(session.camera.camera.position, dir, &session.scene.lights)
-            .map(Selection::Light)
-            .or_else(|| object_at(x, y).map(Selection::Object));
+        let eye = session.camera.camera.position;
+        // The nearest light of either kind, else the object under the mouse.
+        let polygon = pick_light(eye, dir, &session.scene.lights)
+            .and_then(|i| ray_light(eye, dir, &session.scene.lights[i]).map(|t| (Selection::Light(i), t)));
+        let shape = pick_shape_light(eye, dir, &session.scene.shape_lights).map(|(i, t)| (Selection::ShapeLight(i), t));
+        let selection = match (polygon, shape) {
+            (Some(a), Some(b)) => Some(if b.1 < a.1 { b.0 } else { a.0 }),
+            (a, b) => a.or(b).map(|(s, _)| s),
+        }
+        .or_else(|| object_at(x, y).map(Selection::Object));
         vec![Action::Select(selection)]
     }
 
     /// Wheel by `steps` (positive: away from the user, zoom in).
     #[must_use]
     pub fn scroll(&self, steps: f64, session: &Session) -> Vec<Action> {
-        if self.modifiers.ctrl && session.selected_light().is_some() {
+        if self.modifiers.ctrl && session.selected_light_centre().is_some() {
             vec![Action::ScaleLight(SCALE_PER_STEP.powf(steps))]
         } else {
             vec![Action::Zoom(steps)]
@@ -110,9 +117,9 @@ impl Mouse {
 /// The world offset that keeps the selected light's centroid under the mouse: a pixel at the
 /// centroid's depth `z` spans `2 z tan(fov/2) / height` metres.
 fn move_light(session: &Session, dx: f64, dy: f64, view: (f64, f64)) -> Vec<Action> {
-    let Some((_, light)) = session.selected_light() else { return Vec::new() };
+    let Some(centre) = session.selected_light_centre() else { return Vec::new() };
     let cam = &session.camera.camera;
-    let depth = (centroid(light) - cam.position).dot(cam.forward()).max(1e-3);
+    let depth = (centre - cam.position).dot(cam.forward()).max(1e-3);
     let metres = 2.0 * depth * (cam.fov_y_deg.to_radians() * 0.5).tan() / view.1.max(1.0);
     let (right, up) = session.camera.basis();
     vec![Action::MoveLight((right * dx - up * dy) * metres)]

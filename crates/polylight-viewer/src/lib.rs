@@ -10,14 +10,18 @@
 //!   select it; ctrl + drag moves a light, ctrl + right drag rotates it, ctrl + wheel scales it;
 //!   the panel sets colour, intensity, vertex count (3..16, regular, or each vertex in the
 //!   light's plane), one/two-sided, and the selected object's roughness, metallic and base
-//!   colour. Every edited light is validated like a loaded one.
+//!   colour. Every edited light is validated like a loaded one. Shape lights (tubes, disks,
+//!   ellipses, spheres; [`shape_edit`]) are listed, picked and moved the same way, and the
+//!   panel sets their radius, a tube's endpoints and caps, a disk's normal and sides; textured
+//!   quads are polygon lights that stay convex quads (their texture is kept).
 //! - **Modes** (`1`/`2`/`3`): LTC; the progressive Monte Carlo reference of the same view
 //!   ([`reference_worker`], accumulating while the view is still); their difference as
-//!   `polylight compare`'s heat map. Clipping: exact (the sphere approximation is not in
-//!   `polylight_gpu` yet and is shown as unavailable).
+//!   `polylight compare`'s heat map. Clipping: exact or the sphere approximation of polygon
+//!   lights (`polylight_gpu::GpuFrame::set_horizon`).
 //! - **Overlay**: ms per frame, the LTC render time and the GPU adapter.
 //! - **Files**: `P` saves the view as a PNG (the same exposure, ACES fit and sRGB as
-//!   `polylight render`), `Ctrl+S` the edited scene as TOML ([`scene_toml`]).
+//!   `polylight render`), `Ctrl+S` the edited scene as TOML ([`scene_toml`]; shape lights and
+//!   light textures included, texture paths made absolute when saving to another folder).
 //! - **Scripts** ([`script`]): `--script FILE` drives the same input path for tests and demos.
 //!
 //! Without a display or an adapter, [`run`] returns a one-line [`ViewerError`] that says what
@@ -35,6 +39,7 @@ pub mod reference_worker;
 pub mod scene_toml;
 pub mod script;
 pub mod session;
+pub mod shape_edit;
 
 pub use error::ViewerError;
 use polylight_render::Scene;
@@ -53,6 +58,9 @@ pub struct ViewerOptions {
     pub quit_after_script: bool,
     /// Default path of "Save scene".
     pub save_path: PathBuf,
+    /// The folder of the scene file (its texture paths are relative to it); `None` for the
+    /// built-in scene or the working directory.
+    pub scene_dir: Option<PathBuf>,
     /// Default path of "Screenshot".
     pub screenshot_path: PathBuf,
 }
@@ -67,6 +75,7 @@ impl ViewerOptions {
             script: None,
             quit_after_script: false,
             save_path: PathBuf::from("scene_edited.toml"),
+            scene_dir: None,
             screenshot_path: PathBuf::from("polylight_view.png"),
         }
     }

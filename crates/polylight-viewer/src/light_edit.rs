@@ -5,6 +5,7 @@
 use glam::{DQuat, DVec3};
 use polylight::Polygon;
 use polylight::polygon::MAX_VERTICES;
+use polylight::texture::TexturedQuad;
 use polylight_render::Light;
 
 /// Why an edit was refused.
@@ -30,6 +31,10 @@ pub fn centroid(light: &Light) -> DVec3 {
 /// `light` with new world-space vertices (winding kept as given), validated.
 pub fn with_vertices(light: &Light, vertices: Vec<DVec3>) -> Result<Light, EditError> {
     let polygon = Polygon::new(&vertices).map_err(|e| EditError::Polygon(e.to_string()))?;
+    // A textured light's texture coordinates need a convex quad (the scene loader's check).
+    if light.texture.is_some() {
+        TexturedQuad::new(polygon).map_err(|e| EditError::Polygon(format!("a textured light: {e}")))?;
+    }
     Ok(Light { vertices, polygon, ..light.clone() })
 }
 

@@ -3,8 +3,10 @@
 
 use crate::light_edit::{centroid, plane_coordinates};
 use crate::session::{Action, Clipping, Mode, Selection, Session};
+use crate::shape_edit;
 use glam::DVec3;
-use polylight_render::Shape;
+use polylight::shape::Shape;
+use polylight_render::{Shape as ObjectShape, ShapeLight};
 
 /// What the overlay shows.
 #[derive(Clone, Debug, Default)]
@@ -132,6 +134,45 @@ fn outlines(ctx: &egui::Context, session: &Session, view: (f64, f64)) {
             if selected { egui::Color32::YELLOW } else { egui::Color32::from_rgb(c.x as u8, c.y as u8, c.z as u8) };
         painter.add(egui::Shape::closed_line(points, egui::Stroke::new(if selected { 2.5 } else { 1.0 }, color)));
     }
+    let (right, up) = session.camera.basis();
+    for (i, light) in session.scene.shape_lights.iter().enumerate() {
+        let Some(points) = shape_outline(&light.shape, right, up)
+            .into_iter()
+            .map(|v| {
+                session.camera.project(v, view.0, view.1).map(|(x, y)| egui::pos2((x / ppp) as f32, (y / ppp) as f32))
+            })
+            .collect::<Option<Vec<_>>>()
+        else {
+            continue;
+        };
+        let selected = session.selection == Some(Selection::ShapeLight(i));
+        let c = (light.color / light.color.max_element().max(1e-6)).as_vec3() * 255.0;
+        let color =
+            if selected { egui::Color32::YELLOW } else { egui::Color32::from_rgb(c.x as u8, c.y as u8, c.z as u8) };
+        painter.add(egui::Shape::closed_line(points, egui::Stroke::new(if selected { 2.5 } else { 1.0 }, color)));
+    }
+}
+
+/// A closed world-space outline of a shape light: an ellipse's rim, a sphere's silhouette
+/// circle in the camera's plane, a tube's outline seen across its axis.
+fn shape_outline(shape: &Shape, right: DVec3, up: DVec3) -> Vec<DVec3> {
+    let ring = |c: DVec3, u: DVec3, v: DVec3| -> Vec<DVec3> {
+        (0..32)
+            .map(|k| {
+                let phi = std::f64::consts::TAU * f64::from(k) / 32.0;
+                c + u * phi.cos() + v * phi.sin()
+            })
+            .collect()
+    };
+    match shape {
+        Shape::Ellipse(e) => ring(e.center(), e.axis_u(), e.axis_v()),
+        Shape::Sphere(s) => ring(s.center(), right * s.radius(), up * s.radius()),
+        Shape::Tube(t) => {
+            let axis = (t.p1() - t.p0()).normalize_or_zero();
+            let across = axis.cross(right.cross(up)).try_normalize().unwrap_or(up) * t.radius();
+            vec![t.p0() - across, t.p1() - across, t.p1() + across, t.p0() + across]
+        }
+    }
 }
 
 fn view_section(ui: &mut egui::Ui, session: &Session, state: &mut PanelState, actions: &mut Vec<Action>) {
@@ -147,10 +188,11 @@ fn view_section(ui: &mut egui::Ui, session: &Session, state: &mut PanelState, ac
     }
     ui.horizontal(|ui| {
         ui.label("clipping:");
-        let _ = ui.selectable_label(session.clipping == Clipping::Exact, "exact");
-        ui.add_enabled(false, egui::Button::new("sphere approx.")).on_disabled_hover_text(
-            "not available: polylight-gpu has only exact clipping (the sphere table is issue 5)",
-        );
+        for (clipping, label) in [(Clipping::Exact, "exact"), (Clipping::Sphere, "sphere approx.")] {
+            if ui.selectable_label(session.clipping == clipping, label).clicked() {
+                actions.push(Action::SetClipping(clipping));
+            }
+        }
     });
     let mut ev = session.camera.camera.exposure_ev;
     if ui.add(egui::Slider::new(&mut ev, -6.0..=6.0).text("exposure (EV)")).changed() {
@@ -181,28 +223,32 @@ fn light_section(ui: &mut egui::Ui, session: &Session, actions: &mut Vec<Action>
     ui.horizontal_wrapped(|ui| {
         for (i, l) in session.scene.lights.iter().enumerate() {
             let selected = session.selection == Some(Selection::Light(i));
-            if ui.selectable_label(selected, format!("{i}: {}-gon", l.vertices.len())).clicked() {
+            let textured = if l.texture.is_some() { " (textured)" } else { "" };
+            if ui.selectable_label(selected, format!("{i}: {}-gon{textured}", l.vertices.len())).clicked() {
                 actions.push(Action::Select((!selected).then_some(Selection::Light(i))));
             }
         }
+        for (i, l) in session.scene.shape_lights.iter().enumerate() {
+            let selected = session.selection == Some(Selection::ShapeLight(i));
+            if ui.selectable_label(selected, format!("s{i}: {}", shape_edit::kind(&l.shape))).clicked() {
+                actions.push(Action::Select((!selected).then_some(Selection::ShapeLight(i))));
+            }
+        }
     });
+    if let Some((_, light)) = session.selected_shape_light() {
+        shape_light_section(ui, light, actions);
+        return;
+    }
     let Some((_, light)) = session.selected_light() else { return };
+    if let Some(t) = &light.texture {
+        ui.label(format!("texture `{}` ({}x{})", t.path, t.texture.width(), t.texture.height()));
+    }
     let c = centroid(light);
     ui.label("position (centroid)");
     if let Some(p) = drag3(ui, c, 0.02, None) {
         actions.push(Action::MoveLight(p - c));
     }
-    ui.horizontal(|ui| {
-        ui.label("rotate 15°:");
-        for (name, axis) in [("x", DVec3::X), ("y", DVec3::Y), ("z", DVec3::Z)] {
-            if ui.small_button(format!("+{name}")).clicked() {
-                actions.push(Action::RotateLight(axis, 15.0));
-            }
-            if ui.small_button(format!("-{name}")).clicked() {
-                actions.push(Action::RotateLight(axis, -15.0));
-            }
-        }
-    });
+    rotate_buttons(ui, actions);
     ui.horizontal(|ui| {
         ui.label("scale:");
         if ui.small_button("×0.9").clicked() {
@@ -244,15 +290,80 @@ fn light_section(ui: &mut egui::Ui, session: &Session, actions: &mut Vec<Action>
     });
 }
 
+/// The selected light's rotate buttons: ±15° about the world x, y and z axes, through its centre.
+fn rotate_buttons(ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+    ui.horizontal(|ui| {
+        ui.label("rotate 15°:");
+        for (name, axis) in [("x", DVec3::X), ("y", DVec3::Y), ("z", DVec3::Z)] {
+            if ui.small_button(format!("+{name}")).clicked() {
+                actions.push(Action::RotateLight(axis, 15.0));
+            }
+            if ui.small_button(format!("-{name}")).clicked() {
+                actions.push(Action::RotateLight(axis, -15.0));
+            }
+        }
+    });
+}
+
+/// Move, rotate, scale, radius, tube endpoints and caps, disk normal, colour, intensity and
+/// sidedness of a tube, disk, ellipse or sphere light.
+fn shape_light_section(ui: &mut egui::Ui, light: &ShapeLight, actions: &mut Vec<Action>) {
+    let c = shape_edit::centre(&light.shape);
+    ui.label(format!("{} light, position (centre)", shape_edit::kind(&light.shape)));
+    if let Some(p) = drag3(ui, c, 0.02, None) {
+        actions.push(Action::MoveLight(p - c));
+    }
+    rotate_buttons(ui, actions);
+    let mut r = shape_edit::radius(&light.shape);
+    if ui.add(egui::DragValue::new(&mut r).speed(0.005).range(1e-4..=1e4).prefix("radius ")).changed() {
+        actions.push(Action::LightRadius(r));
+    }
+    match &light.shape {
+        Shape::Tube(t) => {
+            for (end, p) in [(0, t.p0()), (1, t.p1())] {
+                ui.label(format!("endpoint p{end}"));
+                if let Some(q) = drag3(ui, p, 0.02, None) {
+                    actions.push(Action::TubeEnd(end, q));
+                }
+            }
+            let mut caps = t.caps();
+            if ui.checkbox(&mut caps, "end caps").changed() {
+                actions.push(Action::TubeCaps(caps));
+            }
+        }
+        Shape::Ellipse(e) => {
+            if let Some((normal, _)) = shape_edit::disk(e) {
+                ui.label("normal (emitting side)");
+                if let Some(n) = drag3(ui, normal, 0.01, None) {
+                    actions.push(Action::DiskNormal(n));
+                }
+            }
+            let mut two = shape_edit::two_sided(&light.shape);
+            if ui.checkbox(&mut two, "two-sided").changed() {
+                actions.push(Action::TwoSided(two));
+            }
+        }
+        Shape::Sphere(_) => {}
+    }
+    ui.label("colour (linear)");
+    if let Some(col) = drag3(ui, light.color, 0.01, Some((0.0, 100.0))) {
+        actions.push(Action::LightColor(col));
+    }
+    let mut intensity = light.intensity;
+    if ui.add(egui::DragValue::new(&mut intensity).speed(0.05).range(0.0..=1e6).prefix("intensity ")).changed() {
+        actions.push(Action::LightIntensity(intensity));
+    }
+}
+
 fn object_section(ui: &mut egui::Ui, session: &Session, actions: &mut Vec<Action>) {
     ui.label("Objects (click one in the view)");
     ui.horizontal_wrapped(|ui| {
         for (i, o) in session.scene.objects.iter().enumerate() {
             let shape = match o.shape {
-                Shape::Plane => "plane",
-                Shape::Box => "box",
-                Shape::Sphere => "sphere",
-                Shape::Mesh(_) => "mesh",
+                ObjectShape::Plane => "plane",
+                ObjectShape::Box => "box",
+                ObjectShape::Sphere => "sphere",
+                ObjectShape::Mesh(_) => "mesh",
             };
             let selected = session.selection == Some(Selection::Object(i));
             if ui.selectable_label(selected, format!("{i}: {shape}")).clicked() {

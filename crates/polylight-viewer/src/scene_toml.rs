@@ -2,12 +2,19 @@
 //! crate docs), so that [`Scene::parse`] of the text gives the same scene.
 //!
 //! Numbers are written with Rust's shortest round-trip formatting, so every f64 reads back
-//! bit-identical. Lights are written as world-space `vertices` (the edited polygon, whatever
-//! shape it came from); materials, objects and the camera key by key.
+//! bit-identical. Polygon lights are written as world-space `vertices` (the edited polygon,
+//! whatever shape it came from), with their `texture` file if they have one; shape lights in
+//! the world-space fields of the scene format (`shape = "tube"` with `p0`, `p1`, `radius`,
+//! `caps`; `"sphere"` with `center`, `radius`; disks and ellipses as `"ellipse"` with `center`,
+//! `axis_u`, `axis_v`, `two_sided`, since a rotated disk's semi-axes are not the ones
+//! `shape = "disk"` would rebuild from its normal); materials, objects and the camera key by key.
 
 use glam::DVec3;
+use polylight::Sides;
+use polylight::shape::Shape as CoreShape;
 use polylight_render::{Scene, Shape};
 use std::fmt::Write;
+use std::path::{Path, PathBuf};
 
 /// Why a scene could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -25,8 +32,14 @@ pub enum SaveError {
     },
 }
 
-/// The scene as TOML text.
+/// The scene as TOML text, texture paths as the scene file wrote them (right for a file saved
+/// in the same folder as the scene it was loaded from).
 pub fn to_toml(scene: &Scene) -> Result<String, SaveError> {
+    to_toml_with(scene, &|path: &str| path.to_owned())
+}
+
+/// [`to_toml`] with each texture path (as written in the loaded scene) mapped by `texture_path`.
+pub fn to_toml_with(scene: &Scene, texture_path: &dyn Fn(&str) -> String) -> Result<String, SaveError> {
     let mut out = String::from("# Written by `polylight view`.\n\n[camera]\n");
     let c = &scene.camera;
     key_vec(&mut out, "position", c.position);
@@ -66,13 +79,62 @@ pub fn to_toml(scene: &Scene) -> Result<String, SaveError> {
         key_vec(&mut out, "color", l.color);
         key_num(&mut out, "intensity", l.intensity);
         let _ = writeln!(out, "two_sided = {}", l.two_sided);
+        if let Some(t) = &l.texture {
+            let _ = writeln!(out, "texture = {}", quote(&texture_path(&t.path)));
+        }
+    }
+    for l in &scene.shape_lights {
+        out.push_str("\n[[light]]\n");
+        match &l.shape {
+            CoreShape::Tube(t) => {
+                out.push_str("shape = \"tube\"\n");
+                key_vec(&mut out, "p0", t.p0());
+                key_vec(&mut out, "p1", t.p1());
+                key_num(&mut out, "radius", t.radius());
+                let _ = writeln!(out, "caps = {}", t.caps());
+            }
+            CoreShape::Ellipse(e) => {
+                out.push_str("shape = \"ellipse\"\n");
+                key_vec(&mut out, "center", e.center());
+                key_vec(&mut out, "axis_u", e.axis_u());
+                key_vec(&mut out, "axis_v", e.axis_v());
+                let _ = writeln!(out, "two_sided = {}", e.sides() == Sides::Two);
+            }
+            CoreShape::Sphere(s) => {
+                out.push_str("shape = \"sphere\"\n");
+                key_vec(&mut out, "center", s.center());
+                key_num(&mut out, "radius", s.radius());
+            }
+        }
+        key_vec(&mut out, "color", l.color);
+        key_num(&mut out, "intensity", l.intensity);
     }
     Ok(out)
 }
 
 /// Writes [`to_toml`] of `scene` to `path`.
-pub fn save(scene: &Scene, path: &std::path::Path) -> Result<(), SaveError> {
-    let text = to_toml(scene)?;
+pub fn save(scene: &Scene, path: &Path) -> Result<(), SaveError> {
+    save_from(scene, path, None)
+}
+
+/// Writes `scene`, loaded from a file in `scene_dir` (`None`: the working directory's scene or
+/// a built-in one), to `path`. Texture paths are relative to the scene file's folder: kept as
+/// written when `path` is in `scene_dir`, else made absolute, so the saved file finds them.
+pub fn save_from(scene: &Scene, path: &Path, scene_dir: Option<&Path>) -> Result<(), SaveError> {
+    let canonical = |p: &Path| {
+        let p = if p.as_os_str().is_empty() { Path::new(".") } else { p };
+        p.canonicalize().unwrap_or_else(|_| p.to_path_buf())
+    };
+    let source = canonical(scene_dir.unwrap_or(Path::new(".")));
+    let target = canonical(path.parent().unwrap_or(Path::new(".")));
+    let text = if source == target {
+        to_toml(scene)?
+    } else {
+        to_toml_with(scene, &|p: &str| {
+            let joined: PathBuf = source.join(p);
+            joined.canonicalize().unwrap_or(joined).display().to_string()
+        })?
+    };
     std::fs::write(path, text).map_err(|source| SaveError::Io { path: path.display().to_string(), source })
 }
 

@@ -9,7 +9,8 @@
 //! scroll 2 [ctrl]              # wheel steps
 //! key r                        # a key, as typed in the window (see `crate::app` keys)
 //! orbit 40 -10 | pan 10 5 | zoom 1 | reset-camera
-//! select-light 1 | select-object 2 | deselect
+//! select-light 1 | select-object 2 | select-shape-light 0 | deselect
+//! light-radius 0.1 | tube-end 1 0 2 0 | tube-caps true | disk-normal 0 -1 0   # shape lights
 //! move-light 0.5 0 0 | rotate-light 0 1 0 30 | scale-light 1.2 | light-sides 5
 //! light-vertex 0 0.2 0.9 | light-color 1 0.5 0.2 | light-intensity 8 | two-sided true
 //! roughness 0.3 | metallic 1 | base-color 0.9 0.9 0.9 | exposure -1
@@ -177,6 +178,23 @@ fn parse_line(line: &str, steps: &mut Vec<Step>) -> Result<(), String> {
         "reset-camera" => act(Action::ResetCamera),
         "select-light" => act(Action::Select(Some(Selection::Light(count("a light index")? as usize)))),
         "select-object" => act(Action::Select(Some(Selection::Object(count("an object index")? as usize)))),
+        "select-shape-light" => {
+            act(Action::Select(Some(Selection::ShapeLight(count("a shape light index")? as usize))))
+        }
+        "light-radius" => act(Action::LightRadius(nums(1)?[0])),
+        "tube-end" => {
+            let v = nums(4)?;
+            if !(v[0] == 0.0 || v[0] == 1.0) {
+                return Err(format!("`tube-end` needs endpoint 0 or 1, got {}", v[0]));
+            }
+            act(Action::TubeEnd(v[0] as usize, DVec3::new(v[1], v[2], v[3])))
+        }
+        "tube-caps" => match args.first().copied() {
+            Some("true" | "on") => act(Action::TubeCaps(true)),
+            Some("false" | "off") => act(Action::TubeCaps(false)),
+            other => return Err(format!("`tube-caps` needs true or false, got {other:?}")),
+        },
+        "disk-normal" => act(Action::DiskNormal(v3(&nums(3)?))),
         "deselect" => act(Action::Select(None)),
         "move-light" => act(Action::MoveLight(v3(&nums(3)?))),
         "rotate-light" => {

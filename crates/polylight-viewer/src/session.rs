@@ -4,8 +4,9 @@
 
 use crate::light_edit::{self, EditError};
 use crate::orbit::OrbitCamera;
+use crate::shape_edit;
 use glam::DVec3;
-use polylight_render::{Light, Scene};
+use polylight_render::{Light, Scene, ShapeLight};
 
 /// What the view shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -34,18 +35,21 @@ impl Mode {
 /// How a light is clipped to the horizon before integration.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Clipping {
-    /// Exact polygon clipping (what polylight-gpu implements).
+    /// Exact polygon clipping (`polylight::Horizon::Clip`).
     #[default]
     Exact,
-    /// The sphere approximation of the horizon (issue 5: not in polylight-gpu yet).
+    /// The sphere approximation of the horizon for polygon lights
+    /// (`polylight::Horizon::SphereApproximation`, `GpuFrame::set_horizon`).
     Sphere,
 }
 
 /// Something selected for editing.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Selection {
-    /// Index into `scene.lights`.
+    /// Index into `scene.lights` (polygon lights, textured or not).
     Light(usize),
+    /// Index into `scene.shape_lights` (tubes, disks, ellipses, spheres).
+    ShapeLight(usize),
     /// Index into `scene.objects` (its material is edited).
     Object(usize),
 }
@@ -77,8 +81,16 @@ pub enum Action {
     LightColor(DVec3),
     /// Intensity of the selected light.
     LightIntensity(f64),
-    /// One- or two-sided selected light.
+    /// One- or two-sided selected light (polygon, disk or ellipse).
     TwoSided(bool),
+    /// Radius of the selected shape light (an ellipse: its longer semi-axis).
+    LightRadius(f64),
+    /// Endpoint `.0` (0 or 1) of the selected tube moved to `.1`.
+    TubeEnd(usize, DVec3),
+    /// End caps of the selected tube.
+    TubeCaps(bool),
+    /// Normal (emitting side) of the selected disk.
+    DiskNormal(DVec3),
     /// Roughness of the selected object's material.
     Roughness(f64),
     /// Metalness of the selected object's material.
@@ -115,9 +127,6 @@ pub enum ActionError {
     /// A value out of its range.
     #[error("{0}")]
     Value(String),
-    /// The sphere approximation is not implemented by the GPU renderer yet.
-    #[error("the sphere approximation is not available: polylight-gpu has only exact clipping (issue 5)")]
-    SphereUnavailable,
 }
 
 /// The viewer's state.
@@ -173,6 +182,58 @@ impl Session {
         }
     }
 
+    /// The selected shape light, if one is selected.
+    #[must_use]
+    pub fn selected_shape_light(&self) -> Option<(usize, &ShapeLight)> {
+        match self.selection {
+            Some(Selection::ShapeLight(i)) => self.scene.shape_lights.get(i).map(|l| (i, l)),
+            _ => None,
+        }
+    }
+
+    /// The centre of the selected light of either kind (what mouse moves keep at depth).
+    #[must_use]
+    pub fn selected_light_centre(&self) -> Option<DVec3> {
+        self.selected_light()
+            .map(|(_, l)| light_edit::centroid(l))
+            .or_else(|| self.selected_shape_light().map(|(_, l)| shape_edit::centre(&l.shape)))
+    }
+
+    fn shape_light_mut(&mut self) -> Result<&mut ShapeLight, ActionError> {
+        match self.selection {
+            Some(Selection::ShapeLight(i)) if i < self.scene.shape_lights.len() => Ok(&mut self.scene.shape_lights[i]),
+            _ => Err(ActionError::NothingSelected("shape light")),
+        }
+    }
+
+    fn edit_shape(
+        &mut self,
+        edit: impl FnOnce(&ShapeLight) -> Result<ShapeLight, EditError>,
+    ) -> Result<(), ActionError> {
+        let light = self.shape_light_mut()?;
+        *light = edit(light)?;
+        Ok(())
+    }
+
+    /// A polygon light edit or a shape light edit, whichever kind is selected.
+    fn edit_any(
+        &mut self,
+        polygon: impl FnOnce(&Light) -> Result<Light, EditError>,
+        shape: impl FnOnce(&ShapeLight) -> Result<ShapeLight, EditError>,
+    ) -> Result<(), ActionError> {
+        if self.selected_shape_light().is_some() { self.edit_shape(shape) } else { self.edit_light(polygon) }
+    }
+
+    /// The colour and intensity of the selected light of either kind.
+    fn emission_mut(&mut self) -> Result<(&mut DVec3, &mut f64), ActionError> {
+        if self.selected_shape_light().is_some() {
+            let l = self.shape_light_mut()?;
+            return Ok((&mut l.color, &mut l.intensity));
+        }
+        let l = self.light_mut()?;
+        Ok((&mut l.color, &mut l.intensity))
+    }
+
     fn light_mut(&mut self) -> Result<&mut Light, ActionError> {
         match self.selection {
             Some(Selection::Light(i)) if i < self.scene.lights.len() => Ok(&mut self.scene.lights[i]),
@@ -225,6 +286,7 @@ impl Session {
                 if let Some(s) = selection {
                     let (what, index, count) = match *s {
                         Selection::Light(i) => ("light", i, self.scene.lights.len()),
+                        Selection::ShapeLight(i) => ("shape light", i, self.scene.shape_lights.len()),
                         Selection::Object(i) => ("object", i, self.scene.objects.len()),
                     };
                     if index >= count {
@@ -234,22 +296,36 @@ impl Session {
                 self.selection = *selection;
                 return Ok(());
             }
-            Action::MoveLight(d) => self.edit_light(|l| light_edit::translate(l, *d))?,
-            Action::RotateLight(axis, deg) => self.edit_light(|l| light_edit::rotate(l, *axis, *deg))?,
-            Action::ScaleLight(f) => self.edit_light(|l| light_edit::scale(l, *f))?,
+            Action::MoveLight(d) => {
+                self.edit_any(|l| light_edit::translate(l, *d), |l| shape_edit::translate(l, *d))?;
+            }
+            Action::RotateLight(axis, deg) => {
+                self.edit_any(|l| light_edit::rotate(l, *axis, *deg), |l| shape_edit::rotate(l, *axis, *deg))?
+            }
+            Action::ScaleLight(f) => self.edit_any(|l| light_edit::scale(l, *f), |l| shape_edit::scale(l, *f))?,
+            Action::LightRadius(r) => self.edit_shape(|l| shape_edit::set_radius(l, *r))?,
+            Action::TubeEnd(end, p) => self.edit_shape(|l| shape_edit::set_tube_end(l, *end, *p))?,
+            Action::TubeCaps(caps) => self.edit_shape(|l| shape_edit::set_caps(l, *caps))?,
+            Action::DiskNormal(n) => self.edit_shape(|l| shape_edit::set_disk_normal(l, *n))?,
             Action::LightSides(n) => self.edit_light(|l| light_edit::regular(l, *n))?,
             Action::LightVertex(i, uv) => self.edit_light(|l| light_edit::set_vertex_in_plane(l, *i, *uv))?,
             Action::LightColor(c) => {
                 let c = color(*c, None, "light colour")?;
-                self.light_mut()?.color = c;
+                *self.emission_mut()?.0 = c;
             }
             Action::LightIntensity(x) => {
                 if !(x.is_finite() && *x >= 0.0) {
                     return Err(ActionError::Value(format!("intensity must be finite and >= 0, got {x}")));
                 }
-                self.light_mut()?.intensity = *x;
+                *self.emission_mut()?.1 = *x;
             }
-            Action::TwoSided(t) => self.light_mut()?.two_sided = *t,
+            Action::TwoSided(t) => {
+                if self.selected_shape_light().is_some() {
+                    self.edit_shape(|l| shape_edit::set_two_sided(l, *t))?;
+                } else {
+                    self.light_mut()?.two_sided = *t;
+                }
+            }
             Action::Roughness(r) => {
                 let r = unit(*r, "roughness")?;
                 self.material_mut()?.roughness = r;
@@ -274,13 +350,8 @@ impl Session {
                 self.mode = *m;
                 return Ok(());
             }
-            Action::SetClipping(c) => {
-                if *c == Clipping::Sphere {
-                    return Err(ActionError::SphereUnavailable);
-                }
-                self.clipping = *c;
-                return Ok(());
-            }
+            // A new revision: the LTC image is re-rendered with the other horizon treatment.
+            Action::SetClipping(c) => self.clipping = *c,
         }
         self.revision += 1;
         Ok(())

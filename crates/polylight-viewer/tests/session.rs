@@ -6,7 +6,7 @@ use polylight_render::Scene;
 use polylight_viewer::light_edit::{centroid, plane_coordinates};
 use polylight_viewer::picking::pick_light;
 use polylight_viewer::script::{Step, parse};
-use polylight_viewer::session::{Action, ActionError, Clipping, Selection, Session};
+use polylight_viewer::session::{Action, Clipping, Selection, Session};
 
 /// Area of a planar polygon: half the length of the Newell vector sum (Newell's method).
 fn area(v: &[DVec3]) -> f64 {
@@ -81,7 +81,9 @@ fn invalid_edits_are_refused_and_change_nothing() {
         assert!(s.apply(a).is_err(), "{a:?} was accepted");
     }
     assert_eq!(s.scene, before);
-    assert_eq!(s.apply(&Action::SetClipping(Clipping::Sphere)), Err(ActionError::SphereUnavailable));
+    let revision = s.revision;
+    s.apply(&Action::SetClipping(Clipping::Sphere)).unwrap();
+    assert_eq!((s.clipping, s.revision), (Clipping::Sphere, revision + 1), "a clipping change re-renders");
     assert!(s.apply(&Action::Select(Some(Selection::Light(99)))).is_err());
     s.apply(&Action::Select(Some(Selection::Object(0)))).unwrap();
     assert!(s.apply(&Action::Roughness(1.5)).is_err());

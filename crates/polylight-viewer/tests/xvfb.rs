@@ -6,9 +6,10 @@
 //! Skips (with a message) without Xvfb or an adapter; with `POLYLIGHT_REQUIRE_GPU=1` those
 //! are failures.
 
+use glam::DVec3;
 use polylight_gpu::GpuRenderer;
-use polylight_render::Scene;
 use polylight_render::image_out::tonemap_to_srgb8;
+use polylight_render::{Scene, ShapeLight};
 use polylight_viewer::light_edit::centroid;
 use polylight_viewer::orbit::OrbitCamera;
 use polylight_viewer::{ViewerOptions, script};
@@ -40,10 +41,23 @@ fn main() -> ExitCode {
     }
 }
 
-/// The viewer process: runs the script on the default scene, then exits.
+/// The default scene plus a sphere light (so the script can select and move a shape light).
+fn test_scene() -> Scene {
+    let mut scene = Scene::default_scene();
+    scene.shape_lights.push(ShapeLight {
+        shape: polylight::Shape::Sphere(
+            polylight::Sphere::new(DVec3::new(-1.2, 1.2, 0.8), 0.1).expect("a valid sphere"),
+        ),
+        color: DVec3::new(0.4, 0.8, 1.0),
+        intensity: 6.0,
+    });
+    scene
+}
+
+/// The viewer process: runs the script on [`test_scene`], then exits.
 fn child(script_path: &Path) -> ExitCode {
     let text = std::fs::read_to_string(script_path).expect("the parent wrote the script");
-    let mut options = ViewerOptions::new(Scene::default_scene());
+    let mut options = ViewerOptions::new(test_scene());
     options.size = SIZE;
     options.script = Some(script::parse(&text, "test script").expect("the test script parses"));
     options.quit_after_script = true;
@@ -111,7 +125,7 @@ fn parent() -> Result<(), Outcome> {
     let (shot, saved) = (dir.path().join("shot.png"), dir.path().join("edited.toml"));
     // Light 0's centroid on screen in the initial view: the click must select it (checked
     // below through the intensity the script then sets).
-    let default = Scene::default_scene();
+    let default = test_scene();
     let (w, h) = (f64::from(SIZE.0), f64::from(SIZE.1));
     let (cx, cy) = OrbitCamera::new(default.camera)
         .project(centroid(&default.lights[0]), w, h)
@@ -122,6 +136,7 @@ fn parent() -> Result<(), Outcome> {
     let script = format!(
         "frames 2\nclick {cx} {cy}\nlight-intensity 7\ndrag left 300 200 340 190 ctrl\n\
          drag left 200 250 260 240\nscroll 1\nselect-light 2\nlight-sides 5\nselect-object 1\nroughness 0.6\n\
+         select-shape-light 0\nmove-light 0.5 -0.2 0.1\nlight-radius 0.15\nframes 1\n\
          mode reference\nframes 2\nmode ltc\nframes 1\nscreenshot {}\nsave-scene {}\nquit\n",
         shot.display(),
         saved.display()
@@ -183,6 +198,12 @@ fn check(gpu: &GpuRenderer, shot: &PathBuf, saved: &Path, default: &Scene) -> Re
     }
     if edited.materials[edited.objects[1].material].roughness != 0.6 {
         return Err(fail("the roughness edit did not happen"));
+    }
+    // The shape light was selected, moved and resized (to rounding of the sums).
+    match edited.shape_lights.as_slice() {
+        [ShapeLight { shape: polylight::Shape::Sphere(s), .. }]
+            if (s.center() - DVec3::new(-0.7, 1.0, 0.9)).length() < 1e-12 && s.radius() == 0.15 => {}
+        other => return Err(fail(format!("the shape light edits did not happen: {other:?}"))),
     }
     let (w, h, got) = load_png(shot)?;
     if (w, h) != SIZE {

@@ -17,9 +17,10 @@ fn view(cos_theta: f64) -> DVec3 {
 fn shipped_table_refits_to_its_values() {
     let table = LtcTable::ggx();
     let size = table.size();
-    for t in [0, 21, 42, 63] {
+    // Row 50 is one of the rows where narrow lobes get the tilt stage (TILT_NARROW_COS).
+    for t in [0, 21, 42, 50, 63] {
         let row = fit_row(size, t, &CellFitSettings::default(), &|| {});
-        for a in [0, 1, 7, 20, 45, 63] {
+        for a in [0, 1, 7, 12, 20, 45, 63] {
             let shipped = table.cell(a, t);
             let refit = row[a].0.entry();
             for k in 0..4 {

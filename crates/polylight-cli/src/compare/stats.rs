@@ -1,6 +1,6 @@
 //! The error statistics of `polylight compare`.
 
-use super::image_file::LinearImage;
+use polylight_render::image_in::LinearRgbImage as LinearImage;
 use serde::Serialize;
 
 /// Rec. 709 / sRGB luminance weights of linear R, G, B.

@@ -2,12 +2,14 @@
 //! direct light it reflects toward the eye.
 //!
 //! The integrand at a point with diffuse colour `c_d`, Schlick `f0` (per channel) and GGX
-//! `alpha`, for a light of radiance `L_e` is
+//! `alpha`, for a light of radiance `L_e` (for a textured quad `L_e` times the unfiltered
+//! texture where the direction meets it) is
 //! `L_e (c_d max(0, L.z) / pi + D G2 / (4 V.z) F(V.H)) V(L)` over the light's solid angle, with
 //! `V(L)` the visibility (1 without shadows). Each term is estimated the way
 //! `polylight_reference` estimates it for one polygon (its `diffuse_mis` and `specular_mis`):
 //! one sample of the BRDF-side technique (cosine for the diffuse term, visible normals for the
-//! specular one) and one uniform area sample of the light clipped to the horizon, combined by
+//! specular one) and one uniform area sample of the light clipped to the horizon (for shape
+//! lights the light technique of `polylight_reference::shapes`), combined by
 //! the balance heuristic `w_i = p_i / (p_brdf + p_light)` (Veach & Guibas, "Optimally Combining
 //! Sampling Techniques for Monte Carlo Rendering", SIGGRAPH 1995). The light sample is shared
 //! by both terms; the sum of two unbiased estimators is unbiased whatever their correlation.
@@ -16,11 +18,13 @@
 
 use super::Terms;
 use glam::DVec3;
-use polylight_reference::PreparedLight;
 use polylight_reference::ggx;
+use polylight_reference::shapes::Prepared;
+use polylight_reference::{PreparedLight, QuadMap, Shape, TextureImage, TexturedError};
 use rand::Rng;
 use rand_pcg::Pcg64;
 use std::f64::consts::{FRAC_1_PI, TAU};
+use std::sync::Arc;
 
 /// A shading point in its local frame (normal `+z`).
 #[derive(Clone, Copy, Debug)]
@@ -78,29 +82,108 @@ impl ShadingPoint {
     }
 }
 
-/// A light prepared for one shading point: clipped to its horizon and triangulated by
-/// [`PreparedLight`], with its plane for the distance a shadow ray must travel.
-#[derive(Clone, Debug)]
+/// A light prepared for one shading point: a polygon (clipped to its horizon and triangulated
+/// by [`PreparedLight`], with its plane for the distance a shadow ray must travel, and for a
+/// textured quad the texture read where a direction meets it) or a shape
+/// ([`polylight_reference::shapes::Prepared`]).
 pub(crate) struct LocalLight {
-    prepared: PreparedLight,
-    /// Unit plane normal, local frame.
-    plane_normal: DVec3,
-    /// `plane_normal . q` for any point `q` of the plane (local, relative to the point).
-    plane_offset: f64,
-    /// Emitted radiance `color * intensity`.
+    technique: Technique,
+    /// Emitted radiance `color * intensity` (times the texel for a textured quad).
     radiance: DVec3,
+}
+
+enum Technique {
+    Polygon {
+        prepared: PreparedLight,
+        /// Unit plane normal, local frame.
+        plane_normal: DVec3,
+        /// `plane_normal . q` for any point `q` of the plane (local, relative to the point).
+        plane_offset: f64,
+        /// A textured quad's texture coordinates and unfiltered image.
+        texture: Option<(QuadMap, Arc<TextureImage>)>,
+    },
+    Shape {
+        prepared: Prepared,
+        shape: Shape,
+    },
 }
 
 impl LocalLight {
     /// Wraps `prepared` (built from `vertices`, local and relative to the point, of unit
-    /// Newell normal `plane_normal`).
-    pub(crate) fn new(prepared: PreparedLight, vertex: DVec3, plane_normal: DVec3, radiance: DVec3) -> Self {
-        Self { prepared, plane_normal, plane_offset: plane_normal.dot(vertex), radiance }
+    /// Newell normal `plane_normal`); `texture` for a textured quad (`vertices` in
+    /// texture-coordinate order), an error if they are not a convex quad.
+    pub(crate) fn polygon(
+        prepared: PreparedLight,
+        vertices: &[DVec3],
+        plane_normal: DVec3,
+        radiance: DVec3,
+        texture: Option<Arc<TextureImage>>,
+    ) -> Result<Self, TexturedError> {
+        let texture = texture.map(|t| Ok::<_, TexturedError>((QuadMap::new(vertices, &prepared)?, t))).transpose()?;
+        let plane_offset = plane_normal.dot(vertices[0]);
+        Ok(Self { technique: Technique::Polygon { prepared, plane_normal, plane_offset, texture }, radiance })
     }
 
-    /// Distance from the point to the light's plane along the unit local direction `l`.
+    /// A shape light (local, relative to the point), prepared.
+    pub(crate) fn shape(prepared: Prepared, shape: Shape, radiance: DVec3) -> Self {
+        Self { technique: Technique::Shape { prepared, shape }, radiance }
+    }
+
+    /// The light technique's solid-angle density along the unit local direction `l` if that
+    /// ray hits the light.
+    fn pdf(&self, l: DVec3) -> Option<f64> {
+        match &self.technique {
+            Technique::Polygon { prepared, .. } => prepared.pdf(l),
+            Technique::Shape { prepared, .. } => prepared.pdf(l),
+        }
+    }
+
+    /// One light sample from three uniforms: direction and density, `None` when it cannot
+    /// contribute (hidden, below the horizon or degenerate).
+    fn sample(&self, u: [f64; 3]) -> Option<(DVec3, f64)> {
+        let (l, pl) = match &self.technique {
+            Technique::Polygon { prepared, .. } => prepared.sample(u[0], u[1], u[2]),
+            Technique::Shape { prepared, .. } => prepared.sample(u)?,
+        };
+        (l.z > 0.0 && pl.is_finite() && pl > 0.0).then_some((l, pl))
+    }
+
+    /// Distance from the point to the light along the unit local direction `l` (which hits it).
     fn distance(&self, l: DVec3) -> f64 {
-        self.plane_offset / self.plane_normal.dot(l)
+        match &self.technique {
+            Technique::Polygon { plane_normal, plane_offset, .. } => plane_offset / plane_normal.dot(l),
+            Technique::Shape { prepared, shape } => shape_distance(prepared, shape, l),
+        }
+    }
+
+    /// The radiance the light emits toward the point along `l` (which hits it): uniform, or
+    /// the unfiltered texture at the hit for a textured quad.
+    fn emitted(&self, l: DVec3) -> DVec3 {
+        match &self.technique {
+            Technique::Polygon { texture: Some((map, image)), .. } => {
+                self.radiance * image.bilinear(map.uv(l * self.distance(l)))
+            }
+            _ => self.radiance,
+        }
+    }
+}
+
+/// Distance to the first hit of a shape along the unit direction `l` from the origin: the
+/// tube's own first hit, the ellipse's plane, the sphere's near (outside) or far (inside) root.
+fn shape_distance(prepared: &Prepared, shape: &Shape, l: DVec3) -> f64 {
+    match (prepared, shape) {
+        (Prepared::Tube(tube), _) => tube.first_hit(l).map_or(f64::INFINITY, |(t, _)| t),
+        (_, Shape::Ellipse { center, axis_u, axis_v, .. }) => {
+            let n = axis_u.cross(*axis_v);
+            n.dot(*center) / n.dot(l)
+        }
+        (_, Shape::Sphere { center, radius }) => {
+            let b = l.dot(*center);
+            let c = (center.length() - radius) * (center.length() + radius);
+            let root = (b * b - c).max(0.0).sqrt();
+            if c > 0.0 { b - root } else { b + root }
+        }
+        _ => f64::INFINITY,
     }
 }
 
@@ -130,17 +213,17 @@ pub(crate) fn iteration(
     let specular = terms != Terms::Diffuse;
 
     // Cosine sample (Malley's method, pdf L.z / pi; Pharr, Jakob, Humphreys, "Physically Based
-    // Rendering", "Cosine-Weighted Hemisphere Sampling"): integrand / pdf = c_d, weighted by
+    // Rendering", "Cosine-Weighted Hemisphere Sampling"): integrand / pdf = c_d L_e, weighted by
     // p_c / (p_c + p_l) where it hits the light.
     let (u1, u2): (f64, f64) = (rng.random(), rng.random());
     if diffuse {
         let r = u1.sqrt();
         let phi = TAU * u2;
         let l = DVec3::new(r * phi.cos(), r * phi.sin(), (1.0 - u1).sqrt());
-        if let Some(pl) = light.prepared.pdf(l) {
+        if let Some(pl) = light.pdf(l) {
             let pc = l.z * FRAC_1_PI;
             if pc > 0.0 && visible(l, light.distance(l)) {
-                out.diffuse += point.diffuse_color * (pc / (pc + pl));
+                out.diffuse += point.diffuse_color * light.emitted(l) * (pc / (pc + pl));
             }
         }
     }
@@ -151,33 +234,34 @@ pub(crate) fn iteration(
     if specular {
         let h = ggx::sample_vndf(alpha, v, u3, u4);
         let l = ggx::reflect(v, h);
-        if let Some(pl) = light.prepared.pdf(l) {
+        if let Some(pl) = light.pdf(l) {
             let pb = ggx::reflected_pdf(alpha, v, l);
             if pb > 0.0 && visible(l, light.distance(l)) {
-                out.specular += point.fresnel(v.dot(h)) * (ggx::vndf_weight(alpha, v, l) * (pb / (pb + pl)));
+                let weight = ggx::vndf_weight(alpha, v, l) * (pb / (pb + pl));
+                out.specular += point.fresnel(v.dot(h)) * light.emitted(l) * weight;
             }
         }
     }
 
-    // Light sample: uniform on the light's area above the horizon, pdf p_l in solid angle;
-    // each term adds f / (p_brdf + p_l).
+    // Light sample: uniform on the light (its area above the horizon for polygons, the shape's
+    // own technique otherwise), pdf p_l in solid angle; each term adds f / (p_brdf + p_l).
     let (u5, u6, u7): (f64, f64, f64) = (rng.random(), rng.random(), rng.random());
-    let (l, pl) = light.prepared.sample(u5, u6, u7);
-    if l.z > 0.0 && pl.is_finite() && visible(l, light.distance(l)) {
+    if let Some((l, pl)) = light.sample([u5, u6, u7])
+        && visible(l, light.distance(l))
+    {
+        let emitted = light.emitted(l);
         if diffuse {
             let pc = l.z * FRAC_1_PI;
-            out.diffuse += point.diffuse_color * (pc / (pc + pl));
+            out.diffuse += point.diffuse_color * emitted * (pc / (pc + pl));
         }
         if specular {
             let f = ggx::lobe_cos(alpha, v, l);
             if f > 0.0 {
                 let h = (v + l).normalize();
                 let pb = ggx::reflected_pdf(alpha, v, l);
-                out.specular += point.fresnel(v.dot(h)) * (f / (pb + pl));
+                out.specular += point.fresnel(v.dot(h)) * emitted * (f / (pb + pl));
             }
         }
     }
-    out.diffuse *= light.radiance;
-    out.specular *= light.radiance;
     out
 }

@@ -1,12 +1,16 @@
 //! [`Light`]: a uniformly emitting planar polygon, from world-space vertices or a shape.
 
+use super::light_texture::LightTexture;
 use super::raw::{RawLight, RawLightShape};
 use super::source::Source;
 use super::{SceneError, Transform};
 use glam::DVec3;
 use polylight::Polygon;
 use polylight::polygon::{MAX_VERTICES, newell_normal};
+use polylight::texture::TexturedQuad;
+use std::collections::HashMap;
 use std::f64::consts::{FRAC_PI_2, TAU};
+use std::path::Path;
 
 /// A light shape in its local xy-plane, emitting toward local +z (vertices counter-clockwise
 /// seen from +z).
@@ -67,6 +71,11 @@ pub struct Light {
     /// renderer can move it to each shading point without validating again
     /// ([`Polygon::relative_to`]).
     pub polygon: Polygon,
+    /// The texture of a textured quad (`texture = "FILE"`), `None` for an untextured light.
+    /// A textured light has 4 vertices, convex ([`TexturedQuad::new`] accepts its polygon), with
+    /// texture coordinates `(0, 0)` at vertex 0, `(1, 0)` at 1, `(1, 1)` at 2, `(0, 1)` at 3
+    /// (`v = 0` the image's top row); it emits `color * intensity * texel`.
+    pub texture: Option<LightTexture>,
 }
 
 impl Light {
@@ -98,16 +107,27 @@ impl Light {
             return Err(format!("intensity must be finite and >= 0, got {intensity}"));
         }
         let polygon = Polygon::new(&vertices).map_err(|e| e.to_string())?;
-        Ok(Self { vertices, color, intensity, two_sided, polygon })
+        Ok(Self { vertices, color, intensity, two_sided, polygon, texture: None })
     }
 
+    /// Parses a polygon light table; `textures` shares each texture file (by path as written)
+    /// between the lights of one scene, resolved relative to `base_dir`.
     pub(crate) fn parse(
         src: &Source<'_>,
         raw: &RawLight,
         at: &str,
         table: std::ops::Range<usize>,
+        base_dir: &Path,
+        textures: &mut HashMap<String, LightTexture>,
     ) -> Result<Self, SceneError> {
         let field = |key: &str| format!("{at}.{key}");
+        if let Some((key, span)) = raw.shape_keys().into_iter().next() {
+            return Err(src.error(
+                span,
+                field(key),
+                "only for shape = \"tube\" | \"disk\" | \"ellipse\" | \"sphere\", not for polygon lights",
+            ));
+        }
         let (vertices, polygon) = match (&raw.vertices, &raw.shape) {
             (Some(_), Some(shape)) => {
                 return Err(src.error(shape.span(), field("shape"), "give either `vertices` or `shape`, not both"));
@@ -116,7 +136,7 @@ impl Light {
                 return Err(src.error(
                     table,
                     at,
-                    "needs `vertices = [[x, y, z], ...]` or `shape = \"rectangle\" | \"triangle\" | \"polygon\"`",
+                    "needs `vertices = [[x, y, z], ...]` or `shape = \"rectangle\" | \"triangle\" | \"polygon\" | \"tube\" | \"disk\" | \"ellipse\" | \"sphere\"`",
                 ));
             }
             (Some(vertices), None) => {
@@ -181,6 +201,8 @@ impl Light {
                     (_, Some(s)) => return Err(src.error(s.span(), field("sides"), "only for shape = \"polygon\"")),
                     (RawLightShape::Rectangle, None) => LightShape::Rectangle,
                     (RawLightShape::Triangle, None) => LightShape::Triangle,
+                    // Shape lights are parsed by `ShapeLight::parse`, never here.
+                    (_, None) => return Err(src.error(shape.span(), field("shape"), "not a polygon light")),
                 };
                 let transform = Transform::parse(src, raw.transform(), at)?;
                 let m = transform.matrix();
@@ -203,6 +225,20 @@ impl Light {
             return Err(src.error(raw.intensity.span(), field("intensity"), format!("must be >= 0, got {intensity}")));
         }
         let two_sided = raw.two_sided.as_ref().is_some_and(|t| *t.get_ref());
-        Ok(Self { vertices, color, intensity, two_sided, polygon })
+        let texture = match &raw.texture {
+            None => None,
+            Some(path) => {
+                let span = path.span();
+                TexturedQuad::new(polygon).map_err(|e| src.error(span.clone(), field("texture"), e.to_string()))?;
+                let path = path.get_ref();
+                let texture = match textures.get(path) {
+                    Some(t) => t.clone(),
+                    None => LightTexture::load(path, base_dir).map_err(|e| src.error(span, field("texture"), e))?,
+                };
+                textures.insert(path.clone(), texture.clone());
+                Some(texture)
+            }
+        };
+        Ok(Self { vertices, color, intensity, two_sided, polygon, texture })
     }
 }

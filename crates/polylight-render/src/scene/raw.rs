@@ -78,13 +78,24 @@ impl RawObject {
     }
 }
 
-/// `shape` of a `[[light]]`.
+/// `shape` of a `[[light]]`: the polygons, then the shape lights of `polylight::shape`.
 #[derive(Clone, Copy, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub(crate) enum RawLightShape {
     Rectangle,
     Triangle,
     Polygon,
+    Tube,
+    Disk,
+    Ellipse,
+    Sphere,
+}
+
+impl RawLightShape {
+    /// Whether this is a shape light (not a polygon).
+    pub fn is_shape_light(self) -> bool {
+        matches!(self, Self::Tube | Self::Disk | Self::Ellipse | Self::Sphere)
+    }
 }
 
 /// `[[light]]`.
@@ -100,10 +111,38 @@ pub(crate) struct RawLight {
     pub color: Opt<[f64; 3]>,
     pub intensity: Spanned<f64>,
     pub two_sided: Opt<bool>,
+    /// Textured quads only.
+    pub texture: Opt<String>,
+    /// Shape lights only (`polylight eval`'s names).
+    pub p0: Opt<[f64; 3]>,
+    pub p1: Opt<[f64; 3]>,
+    pub radius: Opt<f64>,
+    pub caps: Opt<bool>,
+    pub center: Opt<[f64; 3]>,
+    pub normal: Opt<[f64; 3]>,
+    pub axis_u: Opt<[f64; 3]>,
+    pub axis_v: Opt<[f64; 3]>,
 }
 
 impl RawLight {
     pub fn transform(&self) -> RawTransform<'_> {
         RawTransform { translation: &self.translation, rotation_deg: &self.rotation_deg, scale: &self.scale }
+    }
+
+    /// The span of each shape-light key that is present, by name.
+    pub fn shape_keys(&self) -> Vec<(&'static str, std::ops::Range<usize>)> {
+        let vectors = [
+            ("p0", &self.p0),
+            ("p1", &self.p1),
+            ("center", &self.center),
+            ("normal", &self.normal),
+            ("axis_u", &self.axis_u),
+            ("axis_v", &self.axis_v),
+        ];
+        let mut keys: Vec<_> = vectors.iter().filter_map(|(k, v)| v.as_ref().map(|v| (*k, v.span()))).collect();
+        keys.extend(self.radius.as_ref().map(|r| ("radius", r.span())));
+        keys.extend(self.caps.as_ref().map(|c| ("caps", c.span())));
+        keys.sort_by_key(|(_, span)| span.start);
+        keys
     }
 }

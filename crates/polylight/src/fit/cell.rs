@@ -120,11 +120,20 @@ pub fn horizon_mass(m_inv: DMat3) -> f64 {
 /// nothing.
 pub const GRAZING_COS: f64 = 0.34;
 
-/// Below this alpha, and away from grazing, the tilt stays 0: such narrow lobes are nearly
-/// symmetric about their average direction and the tilt only fits quadrature error (measured:
-/// p90 relative error 1.27x the published table's for alpha < 0.1 below 60 degrees with the
-/// tilt, 0.93x without).
+/// Below this alpha, and away from grazing (views up to [`TILT_NARROW_COS`]), the tilt stays 0:
+/// such narrow lobes are nearly symmetric about their average direction and the tilt only fits
+/// quadrature error (measured: p90 relative error 1.27x the published table's for alpha < 0.1
+/// below 60 degrees with the tilt, 0.93x without).
 pub const TILT_ALPHA_MIN: f64 = 0.1;
+
+/// Narrow lobes ([`TILT_ALPHA_MIN`]) get the tilt for views more grazing than this (about 65
+/// degrees). Measured with `polylight-validation`'s `accuracy_cached` example on two config
+/// sets (seeds 1 and 2, 1440 configs each), ratio to the published table, alpha < 0.1 at
+/// 60-80 degrees: with the threshold at [`GRAZING_COS`] (70 degrees) median 1.04 and p90 0.71
+/// over both sets, at 0.42 median 0.97 and p90 0.63, every other bucket unchanged; at 0.5
+/// (60 degrees) the rows interpolated by views just below 60 degrees lose (alpha < 0.1 below
+/// 60 degrees p90 0.96x to 1.05x on seed 1).
+pub const TILT_NARROW_COS: f64 = 0.42;
 
 /// Fits the LTC of the GGX lobe `alpha` at `cos_theta` (view `(sin, 0, cos)`), starting from
 /// `start`, in two stages of Nelder-Mead on `(ln m11, ln m22, m13, tilt)` (scales are positive
@@ -132,7 +141,7 @@ pub const TILT_ALPHA_MIN: f64 = 0.1;
 /// standard guard against a collapsed simplex):
 /// 1. the frame on the lobe's average direction (tilt 0), as in the 2016 fitter;
 /// 2. the tilt freed (the table's fourth degree of freedom; except for narrow lobes away from
-///    grazing, see [`TILT_ALPHA_MIN`]), under the constraint that the
+///    grazing, see [`TILT_ALPHA_MIN`] and [`TILT_NARROW_COS`]), under the constraint that the
 ///    LTC leaks no more mass below the horizon than stage 1's. Shading clips lights to the
 ///    horizon, so leaked mass is light lost; unconstrained, an L3 fit trades it for a sharper
 ///    peak at grazing views, which made polygon integrals worse there.
@@ -195,7 +204,7 @@ pub fn fit_lobe_cell<L: Lobe + ?Sized>(
         let m_inv = params_of(x).m(direction).inverse();
         if leak_of(m_inv) <= leak_bound { samples.distance(m_inv, Power::Three) } else { f64::INFINITY }
     };
-    let tilt_allowed = !isotropic && (lobe.fit_width() >= TILT_ALPHA_MIN || cos_theta < GRAZING_COS);
+    let tilt_allowed = !isotropic && (lobe.fit_width() >= TILT_ALPHA_MIN || cos_theta < TILT_NARROW_COS);
     let (x, value) = if tilt_allowed { run(&constrained, untilted, 0.05 * free) } else { (untilted, untilted_value) };
     let params = params_of(&x);
     let m_inv = params.m(direction).inverse();

@@ -1,0 +1,325 @@
+// Textured quad lights (Heitz, Dupuy, Hill and Neubelt 2016, section 5.2 "Textured lights",
+// eq. 14): the LTC integral of the quad times its prefiltered texture fetched under the lobe,
+// the same math as polylight::texture::{shade_textured, TextureFetch, PrefilteredTexture::sample}
+// (f64 there, f32 here). Specular and diffuse each get their own fetch. Host twin:
+// polylight_gpu::light_texture.
+//
+// Texels: every level of every distinct texture, row-major from the top of the padded domain,
+// concatenated in one storage buffer of rgb (w unused); each light names its texture's levels
+// by (first texel, width, height). Filtering is done here (bilinear within a level, linear
+// between levels), exactly as PrefilteredTexture::sample does in f64: no sampler, so no
+// float32-filterable requirement and no 8-bit filter weights.
+
+// One textured quad: its polygon as an untextured light (vertices in texture-coordinate order)
+// and where its texture's levels are. Host twin: light_texture::TexturedLightData.
+struct TexturedLight {
+    light: Light,
+    // max(W, H) of the original image in texels (PrefilteredTexture::level_of's scale).
+    max_side: f32,
+    // The border on each side as a fraction of the image, bx / W and by / H (sample_level).
+    pad_u: f32,
+    pad_v: f32,
+    level_count: u32,
+    // Level k: (first texel in `light_texels`, width, height, 0).
+    levels: array<vec4<u32>, 32>,
+}
+
+// Host twin: light_texture::TexturedHeader, then the lights.
+struct TexturedLights {
+    count: u32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
+    lights: array<TexturedLight>,
+}
+
+@group(0) @binding(12) var<storage, read> textured: TexturedLights;
+@group(0) @binding(13) var<storage, read> light_texels: array<vec4<f32>>;
+
+// PrefilteredTexture::sample_level: level k of light i's texture at uv, bilinear between texel
+// centres, clamp to edge, written a + t (b - a) so equal texels give exactly that texel.
+fn tex_sample_level(i: u32, k: u32, uv_in: vec2<f32>) -> vec3<f32> {
+    let level = textured.lights[i].levels[k];
+    var uv = uv_in;
+    if not_finite(uv.x) || not_finite(uv.y) {
+        uv = vec2<f32>(0.5);
+    }
+    let pad = vec2<f32>(textured.lights[i].pad_u, textured.lights[i].pad_v);
+    let s = (uv + pad) / (1.0 + 2.0 * pad);
+    let size = vec2<f32>(f32(level.y), f32(level.z));
+    let x = clamp(s * size - 0.5, vec2<f32>(0.0), size - 1.0);
+    let x0 = floor(x);
+    let t = x - x0;
+    let i0 = vec2<u32>(x0);
+    let i1 = min(i0 + 1u, level.yz - 1u);
+    let row0 = level.x + i0.y * level.y;
+    let row1 = level.x + i1.y * level.y;
+    let a = light_texels[row0 + i0.x].xyz;
+    let b = light_texels[row0 + i1.x].xyz;
+    let c = light_texels[row1 + i0.x].xyz;
+    let d = light_texels[row1 + i1.x].xyz;
+    let top = a + t.x * (b - a);
+    let bottom = c + t.x * (d - c);
+    return top + t.y * (bottom - top);
+}
+
+// PrefilteredTexture::sample: the level of blur sigma (uv units) by level_of (linear in sigma
+// up to one texel, then 1 + log2), clamped to the last level; trilinear between the two levels
+// around it.
+fn tex_sample(i: u32, uv: vec2<f32>, sigma: f32) -> vec3<f32> {
+    let count = max(textured.lights[i].level_count, 1u);
+    let texels = sigma * textured.lights[i].max_side;
+    var lod = max(texels, 0.0);
+    if texels > 1.0 {
+        lod = 1.0 + log2(texels);
+    }
+    lod = min(lod, f32(count - 1u));
+    let k = u32(floor(lod));
+    let a = tex_sample_level(i, k, uv);
+    let t = lod - f32(k);
+    if k + 1u >= count || t == 0.0 {
+        return a;
+    }
+    return a + t * (tex_sample_level(i, k + 1u, uv) - a);
+}
+
+// polylight::texture::inverse_bilinear: (u, v) with
+// p = (1-u)(1-v) q0 + u(1-v) q1 + u v q2 + (1-u) v q3, for p in the plane of the quad (closed
+// form: Quilez, "Inverse bilinear interpolation", 2010; stable roots: Press et al., Numerical
+// Recipes, section 5.6), the root nearer the unit square; a degenerate quad falls back to the
+// parallelogram q0, q1, q3. Given as h = p - q0 and the edges q1 - q0, q2 - q0, q3 - q0 (so
+// the quad's shape keeps f32 precision far from the origin), with its normal `normal`.
+fn tex_inverse_bilinear(hp: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>, q3: vec3<f32>, normal: vec3<f32>) -> vec2<f32> {
+    // Any orthonormal basis of the plane gives the same (u, v): the bilinear map commutes with
+    // linear maps of the plane. The core's basis (any_orthonormal of the normal), normalised.
+    let nn = normalize(normal);
+    let x_axis = any_orthonormal(nn);
+    let y_axis = cross(nn, x_axis);
+    let e = vec2<f32>(dot(q1, x_axis), dot(q1, y_axis));
+    let c = vec2<f32>(dot(q2, x_axis), dot(q2, y_axis));
+    let f = vec2<f32>(dot(q3, x_axis), dot(q3, y_axis));
+    let h = vec2<f32>(dot(hp, x_axis), dot(hp, y_axis));
+    let g = c - e - f;
+    // perp_dot(a, b) = a.x b.y - a.y b.x.
+    let k2 = g.x * f.y - g.y * f.x;
+    let k1 = e.x * f.y - e.y * f.x + h.x * g.y - h.y * g.x;
+    let k0 = h.x * e.y - h.y * e.x;
+    let discriminant = max(k1 * k1 - 4.0 * k0 * k2, 0.0);
+    let qq = -0.5 * (k1 + select(-1.0, 1.0, k1 >= 0.0) * sqrt(discriminant));
+    var best = vec2<f32>(0.5);
+    var best_distance = F32_MAX;
+    var found = false;
+    for (var r = 0u; r < 2u; r++) {
+        // Division by zero is unspecified in WGSL: a root with a zero denominator is skipped
+        // (the core's infinite root, dropped by its is_finite test).
+        let denominator = select(qq, k2, r == 0u);
+        let v = select(k0, qq, r == 0u) / select(1.0, denominator, denominator != 0.0);
+        let dx = e.x + g.x * v;
+        let dy = e.y + g.y * v;
+        let u = select((h.y - f.y * v) / dy, (h.x - f.x * v) / dx, abs(dx) >= abs(dy));
+        let uv = vec2<f32>(u, v);
+        let off = uv - clamp(uv, vec2<f32>(0.0), vec2<f32>(1.0));
+        let distance = dot(off, off);
+        // A root of a vanishing k2 or qq is infinite or NaN: skipped (the core's is_finite).
+        let finite = denominator != 0.0 && max(abs(dx), abs(dy)) > 0.0 && abs(u) < F32_MAX && abs(v) < F32_MAX;
+        if finite && (!found || distance < best_distance) {
+            best = uv;
+            best_distance = distance;
+            found = true;
+        }
+    }
+    if !found {
+        let det = e.x * f.y - e.y * f.x;
+        let uv = vec2<f32>(h.x * f.y - h.y * f.x, e.x * h.y - e.y * h.x) / select(1.0, det, det != 0.0);
+        best = select(vec2<f32>(0.5), uv, det != 0.0 && abs(uv.x) < F32_MAX && abs(uv.y) < F32_MAX);
+    }
+    return best;
+}
+
+// TextureFetch::new: where the ray along the lobe's average direction (the vector form factor
+// of the transformed, clipped light) meets the quad's plane, as (u, v), and the footprint's blur
+// sigma = FOOTPRINT_SCALE h / sqrt(A) (plane distance h, quad area A, in the transformed space;
+// FOOTPRINT_SCALE = 0.75, polylight::texture::FOOTPRINT_SCALE). The quad is base + r_k.
+struct TexFetch {
+    uv: vec2<f32>,
+    sigma: f32,
+}
+
+fn tex_fetch(base: vec3<f32>, r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>, r3: vec3<f32>, direction: vec3<f32>) -> TexFetch {
+    // Twice the vector area: the cross product of the diagonals.
+    let n = cross(r2 - r0, r3 - r1);
+    let n2 = dot(n, n);
+    let centre = base + (r0 + r1 + r2 + r3) * 0.25;
+    let offset = dot(n, centre);
+    // Division by zero is unspecified in WGSL: guarded (a light reaching here has an area).
+    let denominator = dot(n, direction);
+    let t = offset / select(1.0, denominator, denominator != 0.0);
+    var point = n * (offset / max(n2, 1e-30));
+    if denominator != 0.0 && abs(t) < F32_MAX && t > 0.0 {
+        point = direction * t;
+    }
+    let length_n = sqrt(n2);
+    let h = abs(offset) / max(length_n, 1e-30);
+    let area = 0.5 * length_n;
+    let sigma = select(0.0, 0.75 * h / sqrt(area), area > 0.0);
+    let uv = tex_inverse_bilinear(point - (base + r0), r1 - r0, r2 - r0, r3 - r0, n);
+    return TexFetch(uv, select(0.0, sigma, abs(sigma) < F32_MAX));
+}
+
+// edge_z_from's whole vector: (a x b)/|a x b| theta / (2 pi), the edge's share of the vector
+// form factor (Heitz et al. 2016, eq. 11 before taking z), with the same operations for its z.
+fn tex_edge_from(a: vec3<f32>, e: vec3<f32>) -> vec3<f32> {
+    let b = a + e;
+    if !(dot(a, a) > 0.0 && dot(b, b) > 0.0) {
+        return vec3<f32>(0.0);
+    }
+    let l = inverseSqrt(dot(a, a)) * inverseSqrt(dot(b, b));
+    let c = cross(a, e) * l;
+    return c * theta_over_sin_fast(dot(a, b) * l, dot(c, c));
+}
+
+// Stage2 with the vector sum.
+struct TexStage2 {
+    sum: vec3<f32>,
+    exit: vec3<f32>,
+    entry: vec3<f32>,
+    found_exit: bool,
+    found_entry: bool,
+}
+
+// stage2_piece with the vector sum.
+fn tex_stage2_piece(s: TexStage2, on: bool, specular_base: vec3<f32>, m_inv: vec4<f32>, r0: vec3<f32>, r1: vec3<f32>) -> TexStage2 {
+    var out = s;
+    let s0 = apply_m_inv(m_inv, r0);
+    let s1 = apply_m_inv(m_inv, r1);
+    let s0_in = specular_base.z + s0.z >= 0.0;
+    let s1_in = specular_base.z + s1.z >= 0.0;
+    let y = crossing(specular_base, s0, s1);
+    let u0 = select(y, s0, s0_in);
+    let u1 = select(y, s1, s1_in);
+    out.sum += select(vec3<f32>(0.0), tex_edge_from(specular_base + u0, u1 - u0), on && (s0_in || s1_in));
+    let exits = on && s0_in && !s1_in;
+    let enters = on && !s0_in && s1_in;
+    out.exit = select(out.exit, y, exits);
+    out.found_exit = out.found_exit || exits;
+    out.entry = select(out.entry, y, enters);
+    out.found_entry = out.found_entry || enters;
+    return out;
+}
+
+// A textured quad's response at a point: the diffuse form factor and the LTC specular integral,
+// each times the texture fetched for its own lobe (no albedo, no radiance).
+struct TexturedResponse {
+    diffuse: vec3<f32>,
+    specular: vec3<f32>,
+    // Each fetch's (u, v, sigma), 0 where the integral is 0: only the texture test reads them.
+    // They cost shade nothing: shade_textured_lights reads only diffuse and specular, so after
+    // inlining these are dead stores, which the driver's compiler (LLVM on llvmpipe) removes.
+    diffuse_fetch: vec3<f32>,
+    specular_fetch: vec3<f32>,
+}
+
+// textured_form_factor(quad, sides, I, false) and textured_form_factor(quad, sides, m_inv, true)
+// (= polylight::texture::integral_and_fetch, then the fetch) for textured light i at p in the
+// frame (t1, t2, n): integrate_convex's clipping and zeros with vector sums, so the integrals
+// are its z components and the fetch directions the sums themselves.
+fn textured_response(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<f32>, m_inv: vec4<f32>) -> TexturedResponse {
+    let count = min(textured.lights[i].light.vertex_count, 16u);
+    let setup = light_setup(
+        textured.lights[i].light.two_sided != 0u,
+        textured.lights[i].light.centroid,
+        textured.lights[i].light.normal,
+        textured.lights[i].light.offsets[0].xyz,
+        textured.lights[i].light.radius,
+        p, t1, t2, n, m_inv,
+    );
+    let lit = setup.lit;
+    let side = setup.side;
+    let largest = setup.largest;
+    let local = setup.local;
+    let base = setup.base;
+    let specular_base = setup.specular_base;
+    var diffuse = vec3<f32>(0.0);
+    var points = 0u;
+    var x1 = vec3<f32>(0.0);
+    var y1 = vec3<f32>(0.0);
+    var found_x1 = false;
+    var found_y1 = false;
+    var stage2 = TexStage2(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, false);
+    var a = local * textured.lights[i].light.offsets[0].xyz;
+    var k = 0u;
+    loop {
+        let b = local * textured.lights[i].light.offsets[select(k + 1u, 0u, k + 1u == count)].xyz;
+        let a_in = base.z + a.z >= 0.0;
+        let b_in = base.z + b.z >= 0.0;
+        let x = crossing(base, a, b);
+        let r0 = select(x, a, a_in);
+        let r1 = select(x, b, b_in);
+        let on = a_in || b_in;
+        points += u32(a_in) + u32(a_in != b_in);
+        diffuse += select(vec3<f32>(0.0), tex_edge_from(base + r0, r1 - r0), on);
+        x1 = select(x1, x, a_in && !b_in);
+        found_x1 = found_x1 || (a_in && !b_in);
+        y1 = select(y1, x, b_in && !a_in);
+        found_y1 = found_y1 || (b_in && !a_in);
+        stage2 = tex_stage2_piece(stage2, on, specular_base, m_inv, r0, r1);
+        a = b;
+        continuing {
+            k++;
+            break if k >= count;
+        }
+    }
+    let closes = found_x1 && found_y1;
+    diffuse += select(vec3<f32>(0.0), tex_edge_from(base + x1, y1 - x1), closes);
+    stage2 = tex_stage2_piece(stage2, closes, specular_base, m_inv, x1, y1);
+    let x2 = stage2.exit;
+    let y2 = stage2.entry;
+    let specular = stage2.sum
+        + select(vec3<f32>(0.0), tex_edge_from(specular_base + x2, y2 - x2), stage2.found_exit && stage2.found_entry);
+    let orientation = select(1.0, -1.0, side > 0.0);
+    let ok = lit && points >= 3u && largest > 0.0;
+    // The lobes' average directions, pointing to the light.
+    let d_dir = orientation * diffuse;
+    let s_dir = orientation * specular;
+    let d_integral = select(0.0, max(d_dir.z, 0.0), ok);
+    let s_integral = select(0.0, max(s_dir.z, 0.0), ok);
+    var out = TexturedResponse(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
+    // The quad in both spaces (texture-coordinate order: the light's first four vertices).
+    let r0 = local * textured.lights[i].light.offsets[0].xyz;
+    let r1 = local * textured.lights[i].light.offsets[1].xyz;
+    let r2 = local * textured.lights[i].light.offsets[2].xyz;
+    let r3 = local * textured.lights[i].light.offsets[3].xyz;
+    if d_integral > 0.0 {
+        let fetch = tex_fetch(base, r0, r1, r2, r3, d_dir);
+        out.diffuse = d_integral * tex_sample(i, fetch.uv, fetch.sigma);
+        out.diffuse_fetch = vec3<f32>(fetch.uv, fetch.sigma);
+    }
+    if s_integral > 0.0 {
+        let q0 = apply_m_inv(m_inv, r0);
+        let q1 = apply_m_inv(m_inv, r1);
+        let q2 = apply_m_inv(m_inv, r2);
+        let q3 = apply_m_inv(m_inv, r3);
+        let fetch = tex_fetch(specular_base, q0, q1, q2, q3, s_dir);
+        out.specular = s_integral * tex_sample(i, fetch.uv, fetch.sigma);
+        out.specular_fetch = vec3<f32>(fetch.uv, fetch.sigma);
+    }
+    return out;
+}
+
+// Every textured light's L_e (c_d E_tex + albedo S_tex) at p (shade's light loops).
+fn shade_textured_lights(
+    p: vec3<f32>,
+    t1: vec3<f32>,
+    t2: vec3<f32>,
+    n: vec3<f32>,
+    m_inv: vec4<f32>,
+    diffuse_color: vec3<f32>,
+    specular_albedo: vec3<f32>,
+) -> vec3<f32> {
+    var radiance = vec3<f32>(0.0);
+    for (var i = 0u; i < textured.count; i++) {
+        let r = textured_response(i, p, t1, t2, n, m_inv);
+        radiance += textured.lights[i].light.radiance * (diffuse_color * r.diffuse + specular_albedo * r.specular);
+    }
+    return radiance;
+}
