@@ -397,6 +397,13 @@ fn any_orthonormal(n: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(n.x * n.y * a, s + n.y * n.y * a, -n.y);
 }
 
+// Pipeline-overridable switches (`crate::renderer::ShadeVariant`): false compiles the block out.
+// Each is true only when the frame has such lights (or the sphere mode), so a block's own
+// runtime condition stays the truth and a variant never changes a result.
+override SHADE_SHAPE_LIGHTS: bool = true;
+override SHADE_TEXTURED_LIGHTS: bool = true;
+override SHADE_SPHERE_APPROXIMATION: bool = true;
+
 // shade_point: sum over lights of L_e (c_d E + S), E the diffuse form factor and
 // S = I (f0 norm + (1 - f0) fresnel), in the frame T1 = normalize(V - N (N.V)), T2 = N x T1.
 fn shade(p: vec3<f32>, normal: vec3<f32>, material: Material) -> vec3<f32> {
@@ -419,10 +426,16 @@ fn shade(p: vec3<f32>, normal: vec3<f32>, material: Material) -> vec3<f32> {
     var radiance = vec3<f32>(0.0);
     // Shape lights (shape_lights.wgsl); with Frame.horizon = 1 polygon lights by the sphere
     // approximation (sphere_approximation.wgsl) instead of the clipping loops below.
-    radiance += shade_shape_lights(p, t1, t2, n, entry.m_inv, material.diffuse, specular_albedo);
+    // Each block is compiled only into the pipelines of frames that need it (the SHADE_*
+    // overrides): on llvmpipe the unused code, even behind a uniform branch, cost about 2x the frame.
+    if SHADE_SHAPE_LIGHTS {
+        radiance += shade_shape_lights(p, t1, t2, n, entry.m_inv, material.diffuse, specular_albedo);
+    }
     // Textured quads (texture.wgsl), always clipped (polylight::texture::shade_textured).
-    radiance += shade_textured_lights(p, t1, t2, n, entry.m_inv, material.diffuse, specular_albedo);
-    if frame.horizon != 0u {
+    if SHADE_TEXTURED_LIGHTS {
+        radiance += shade_textured_lights(p, t1, t2, n, entry.m_inv, material.diffuse, specular_albedo);
+    }
+    if SHADE_SPHERE_APPROXIMATION && frame.horizon != 0u {
         radiance += shade_sphere_approximation(p, t1, t2, n, entry.m_inv, material.diffuse, specular_albedo);
     }
     // Convex lights, then the others: one loop each, no branch in either body (see

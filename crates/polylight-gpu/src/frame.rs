@@ -3,7 +3,7 @@
 use crate::error::GpuError;
 use crate::gpu_types::{FrameUniform, SceneData, horizon_code_of};
 use crate::light_texture::TexturedBuffers;
-use crate::renderer::{DEPTH_FORMAT, FLOAT_TARGET, GpuRenderer, OBJECT_TARGET};
+use crate::renderer::{DEPTH_FORMAT, FLOAT_TARGET, GpuRenderer, OBJECT_TARGET, ShadeVariant};
 use polylight_render::{HdrImage, Scene};
 use wgpu::util::DeviceExt;
 
@@ -52,6 +52,8 @@ pub struct GpuFrame {
     textured: TexturedBuffers,
     /// How polygon lights meet the horizon (the renderer's at `prepare`, then [`Self::set_horizon`]).
     horizon: polylight::Horizon,
+    /// The shade pipeline's optional blocks this frame needs (its lights and horizon mode).
+    variant: ShadeVariant,
     visibility_group: wgpu::BindGroup,
     shade_group: wgpu::BindGroup,
     normal_t_view: wgpu::TextureView,
@@ -172,6 +174,7 @@ impl GpuFrame {
             shape_lights,
             textured,
             horizon,
+            variant: ShadeVariant::of(scene, horizon),
             visibility_group,
             shade_group,
             normal_t_view,
@@ -198,6 +201,7 @@ impl GpuFrame {
         let mut uniform = FrameUniform::new(&scene.camera, self.width, self.height, &data);
         uniform.mesh_pass = u32::from(self.vertex_buffer.is_some());
         uniform.horizon = horizon_code_of(self.horizon);
+        self.variant = ShadeVariant::of(scene, self.horizon);
         queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniform));
         queue.write_buffer(&self.objects, 0, &non_empty(&data.objects));
         let mut regroup = false;
@@ -238,6 +242,7 @@ impl GpuFrame {
     /// approximation (`polylight::Horizon`); rewrites the frame uniform's flag only.
     pub fn set_horizon(&mut self, horizon: polylight::Horizon) {
         self.horizon = horizon;
+        self.variant.sphere_approximation = horizon == polylight::Horizon::SphereApproximation;
         let offset = std::mem::offset_of!(FrameUniform, horizon) as u64;
         self.renderer.queue.write_buffer(&self.frame_buffer, offset, bytemuck::bytes_of(&horizon_code_of(horizon)));
     }
@@ -362,7 +367,7 @@ impl GpuFrame {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&self.renderer.shade_pipeline);
+        pass.set_pipeline(&self.renderer.shade_pipeline(self.variant));
         pass.set_bind_group(0, &self.shade_group, &[]);
         pass.draw(0..3, 0..1);
     }

@@ -7,6 +7,8 @@ use crate::shaders::{SHADE_WGSL, VISIBILITY_WGSL};
 use crate::table::{TableFormat, table_bytes};
 use polylight::{Horizon, LtcTable};
 use polylight_render::{HdrImage, Scene};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 
 /// G-buffer normal + t, and the radiance target.
 pub(crate) const FLOAT_TARGET: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
@@ -26,7 +28,10 @@ pub struct GpuRenderer {
     pub(crate) table_view: wgpu::TextureView,
     pub(crate) sampler: wgpu::Sampler,
     pub(crate) visibility_pipeline: wgpu::RenderPipeline,
-    pub(crate) shade_pipeline: wgpu::RenderPipeline,
+    /// Shade pipelines by [`ShadeVariant`], compiled on first use (shared by clones).
+    shade_pipelines: Arc<Mutex<HashMap<ShadeVariant, wgpu::RenderPipeline>>>,
+    shade_module: wgpu::ShaderModule,
+    shade_pipeline_layout: wgpu::PipelineLayout,
     pub(crate) visibility_layout: wgpu::BindGroupLayout,
     pub(crate) shade_layout: wgpu::BindGroupLayout,
     pub(crate) max_texture_side: u32,
@@ -100,7 +105,9 @@ impl GpuRenderer {
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let (table_view, sampler) = upload_table(&device, &queue, LtcTable::ggx(), table_format);
         let (visibility_layout, visibility_pipeline) = visibility_pipeline(&device);
-        let (shade_layout, shade_pipeline) = shade_pipeline(&device);
+        let (shade_layout, shade_pipeline_layout, shade_module) = shade_layout(&device);
+        let plain = ShadeVariant::default();
+        let first = shade_pipeline(&device, &shade_pipeline_layout, &shade_module, plain);
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(GpuError::Wgpu { context: "creating the pipelines", message: e.to_string() });
         }
@@ -113,7 +120,9 @@ impl GpuRenderer {
             table_view,
             sampler,
             visibility_pipeline,
-            shade_pipeline,
+            shade_pipelines: Arc::new(Mutex::new(HashMap::from([(plain, first)]))),
+            shade_module,
+            shade_pipeline_layout,
             visibility_layout,
             shade_layout,
             max_texture_side,
@@ -337,7 +346,7 @@ fn visibility_pipeline(device: &wgpu::Device) -> (wgpu::BindGroupLayout, wgpu::R
     (layout, pipeline)
 }
 
-fn shade_pipeline(device: &wgpu::Device) -> (wgpu::BindGroupLayout, wgpu::RenderPipeline) {
+fn shade_layout(device: &wgpu::Device) -> (wgpu::BindGroupLayout, wgpu::PipelineLayout, wgpu::ShaderModule) {
     use wgpu::ShaderStages as S;
     use wgpu::TextureSampleType as T;
     use wgpu::TextureViewDimension as D;
@@ -366,11 +375,26 @@ fn shade_pipeline(device: &wgpu::Device) -> (wgpu::BindGroupLayout, wgpu::Render
         bind_group_layouts: &[Some(&layout)],
         immediate_size: 0,
     });
-    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+    (layout, pipeline_layout, module)
+}
+
+/// The shade pipeline with `variant`'s blocks compiled in (WGSL overrides `SHADE_*`).
+fn shade_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    variant: ShadeVariant,
+) -> wgpu::RenderPipeline {
+    let constants = [
+        ("SHADE_SHAPE_LIGHTS", f64::from(u8::from(variant.shape_lights))),
+        ("SHADE_TEXTURED_LIGHTS", f64::from(u8::from(variant.textured_lights))),
+        ("SHADE_SPHERE_APPROXIMATION", f64::from(u8::from(variant.sphere_approximation))),
+    ];
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("shade"),
-        layout: Some(&pipeline_layout),
+        layout: Some(layout),
         vertex: wgpu::VertexState {
-            module: &module,
+            module,
             entry_point: Some("vs_fullscreen"),
             compilation_options: Default::default(),
             buffers: &[],
@@ -380,13 +404,48 @@ fn shade_pipeline(device: &wgpu::Device) -> (wgpu::BindGroupLayout, wgpu::Render
         depth_stencil: None,
         multisample: Default::default(),
         fragment: Some(wgpu::FragmentState {
-            module: &module,
+            module,
             entry_point: Some("fs_shade"),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() },
             targets: &[Some(FLOAT_TARGET.into())],
         }),
         multiview_mask: None,
         cache: None,
-    });
-    (layout, pipeline)
+    })
+}
+
+/// Which optional blocks of the shade pass a frame needs: each `true` compiles that block in.
+/// A block left out is one whose lights the frame does not have, so every variant computes the
+/// same image; fewer blocks make a much faster shader on llvmpipe (measured in the viewer).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub(crate) struct ShadeVariant {
+    /// The scene has shape lights (tubes, disks, ellipses, spheres).
+    pub(crate) shape_lights: bool,
+    /// The scene has textured quads.
+    pub(crate) textured_lights: bool,
+    /// Polygon lights by the sphere approximation.
+    pub(crate) sphere_approximation: bool,
+}
+
+impl ShadeVariant {
+    /// The variant `scene` needs with polygon lights meeting the horizon by `horizon`.
+    pub(crate) fn of(scene: &Scene, horizon: Horizon) -> Self {
+        Self {
+            shape_lights: !scene.shape_lights.is_empty(),
+            textured_lights: scene.lights.iter().any(|l| l.texture.is_some()),
+            sphere_approximation: horizon == Horizon::SphereApproximation,
+        }
+    }
+}
+
+impl GpuRenderer {
+    /// The shade pipeline of `variant`, compiled now if it is the first use.
+    pub(crate) fn shade_pipeline(&self, variant: ShadeVariant) -> wgpu::RenderPipeline {
+        // A poisoned lock only means another thread panicked mid-insert; the map is still valid.
+        let mut pipelines = self.shade_pipelines.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        pipelines
+            .entry(variant)
+            .or_insert_with(|| shade_pipeline(&self.device, &self.shade_pipeline_layout, &self.shade_module, variant))
+            .clone()
+    }
 }

@@ -51,9 +51,24 @@ fn every_wgsl_module_validates_and_translates() {
         let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
             .validate(&m)
             .unwrap();
-        let words = naga::back::spv::write_vec(&m, &info, &naga::back::spv::Options::default(), None)
-            .unwrap_or_else(|e| panic!("{name}: SPIR-V: {e}"));
-        assert!(!words.is_empty(), "{name}: empty SPIR-V");
+        // Every value of the shade pass's `SHADE_*` overrides (the pipeline variants wgpu
+        // compiles), overrides resolved first as wgpu does.
+        for variant in 0..8u32 {
+            let mut constants = naga::back::PipelineConstants::default();
+            if name == "shade" {
+                for (bit, key) in ["SHADE_SHAPE_LIGHTS", "SHADE_TEXTURED_LIGHTS", "SHADE_SPHERE_APPROXIMATION"]
+                    .into_iter()
+                    .enumerate()
+                {
+                    constants.insert(key.to_owned(), f64::from((variant >> bit) & 1));
+                }
+            }
+            let (m, info) = naga::back::pipeline_constants::process_overrides(&m, &info, None, &constants)
+                .unwrap_or_else(|e| panic!("{name} variant {variant}: overrides: {e}"));
+            let words = naga::back::spv::write_vec(&m, &info, &naga::back::spv::Options::default(), None)
+                .unwrap_or_else(|e| panic!("{name} variant {variant}: SPIR-V: {e}"));
+            assert!(!words.is_empty(), "{name}: empty SPIR-V");
+        }
     }
 }
 
