@@ -118,9 +118,16 @@ fn nearer(best: Hit, k: u32, hit: vec4<f32>, dir: vec3<f32>, two_sided: bool) ->
 // do-while form, and skipped when empty: on llvmpipe a branch inside a loop costs both of its
 // sides and a loop's exit test at the top costs one more pass through the body, while a
 // branch outside any loop is skipped when no lane of the block takes it.
+//
+// llvmpipe runs every block whatever its condition, so each shape's loop is also compiled in
+// only when the frame has such objects (the SHADE_* overrides, `crate::renderer::ShadeVariant`).
+override SHADE_PLANES: bool = true;
+override SHADE_BOXES: bool = true;
+override SHADE_SPHERES: bool = true;
+
 fn cast_analytic(dir: vec3<f32>, start: Hit) -> Hit {
     var best = start;
-    if frame.plane_end > 0u {
+    if SHADE_PLANES && frame.plane_end > 0u {
         var k = 0u;
         loop {
             best = nearer(best, k, hit_plane(objects[k].local_eye, objects[k].world_to_local * dir), dir, true);
@@ -130,7 +137,7 @@ fn cast_analytic(dir: vec3<f32>, start: Hit) -> Hit {
             }
         }
     }
-    if frame.box_end > frame.plane_end {
+    if SHADE_BOXES && frame.box_end > frame.plane_end {
         var k = frame.plane_end;
         loop {
             best = nearer(best, k, hit_box(objects[k].local_eye, objects[k].world_to_local * dir), dir, false);
@@ -140,7 +147,7 @@ fn cast_analytic(dir: vec3<f32>, start: Hit) -> Hit {
             }
         }
     }
-    if frame.sphere_end > frame.box_end {
+    if SHADE_SPHERES && frame.sphere_end > frame.box_end {
         var k = frame.box_end;
         loop {
             best = nearer(best, k, hit_sphere(objects[k].local_eye, objects[k].world_to_local * dir), dir, false);

@@ -397,12 +397,16 @@ fn any_orthonormal(n: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(n.x * n.y * a, s + n.y * n.y * a, -n.y);
 }
 
-// Pipeline-overridable switches (`crate::renderer::ShadeVariant`): false compiles the block out.
-// Each is true only when the frame has such lights (or the sphere mode), so a block's own
-// runtime condition stays the truth and a variant never changes a result.
-override SHADE_SHAPE_LIGHTS: bool = true;
+// Pipeline-overridable switches (`crate::renderer::ShadeVariant`, `crate::shaders::SHADE_OVERRIDES`):
+// false compiles the block out. Each is true only when the frame has such lights or objects (or
+// the sphere mode), so a block's own runtime condition stays the truth and a variant never
+// changes a result. llvmpipe runs every block whatever its condition (a loop's body at least
+// once): measured at 1080p, the 0-light pass took 6x as long with every block compiled in.
 override SHADE_TEXTURED_LIGHTS: bool = true;
 override SHADE_SPHERE_APPROXIMATION: bool = true;
+override SHADE_CONVEX_LIGHTS: bool = true;
+override SHADE_GENERAL_LIGHTS: bool = true;
+override SHADE_MESHES: bool = true;
 
 // shade_point: sum over lights of L_e (c_d E + S), E the diffuse form factor and
 // S = I (f0 norm + (1 - f0) fresnel), in the frame T1 = normalize(V - N (N.V)), T2 = N x T1.
@@ -427,8 +431,8 @@ fn shade(p: vec3<f32>, normal: vec3<f32>, material: Material) -> vec3<f32> {
     // Shape lights (shape_lights.wgsl); with Frame.horizon = 1 polygon lights by the sphere
     // approximation (sphere_approximation.wgsl) instead of the clipping loops below.
     // Each block is compiled only into the pipelines of frames that need it (the SHADE_*
-    // overrides): on llvmpipe the unused code, even behind a uniform branch, cost about 2x the frame.
-    if SHADE_SHAPE_LIGHTS {
+    // overrides above).
+    if SHADE_TUBE_LIGHTS || SHADE_ELLIPSE_LIGHTS || SHADE_SPHERE_LIGHTS {
         radiance += shade_shape_lights(p, t1, t2, n, entry.m_inv, material.diffuse, specular_albedo);
     }
     // Textured quads (texture.wgsl), always clipped (polylight::texture::shade_textured).
@@ -440,7 +444,7 @@ fn shade(p: vec3<f32>, normal: vec3<f32>, material: Material) -> vec3<f32> {
     }
     // Convex lights, then the others: one loop each, no branch in either body (see
     // cast_analytic for why), do-while form, skipped when empty.
-    if frame.convex_lights > 0u && frame.horizon == 0u {
+    if SHADE_CONVEX_LIGHTS && frame.convex_lights > 0u && frame.horizon == 0u {
         var i = 0u;
         loop {
             let r = integrate_convex(i, p, t1, t2, n, entry.m_inv);
@@ -451,7 +455,7 @@ fn shade(p: vec3<f32>, normal: vec3<f32>, material: Material) -> vec3<f32> {
             }
         }
     }
-    if frame.light_count > frame.convex_lights && frame.horizon == 0u {
+    if SHADE_GENERAL_LIGHTS && frame.light_count > frame.convex_lights && frame.horizon == 0u {
         var i = frame.convex_lights;
         loop {
             let r = integrate_light(i, p, t1, t2, n, entry.m_inv);
@@ -474,7 +478,7 @@ fn not_finite(x: f32) -> bool {
 fn fs_shade(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let dir = camera_ray(pos.xy);
     var start = Hit(vec3<f32>(0.0), F32_MAX, 0u, 0xffffffffu);
-    if frame.mesh_pass != 0u {
+    if SHADE_MESHES && frame.mesh_pass != 0u {
         let pixel = vec2<i32>(pos.xy);
         let id = textureLoad(gbuffer_object, pixel, 0).x;
         if id != 0u {

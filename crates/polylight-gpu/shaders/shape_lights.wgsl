@@ -28,6 +28,11 @@ struct ShapeLight {
 // [[x, 0, z], [0, 1, 0], [y, 0, w]] (rows) as ltc_lookup returns it. One loop per kind over its
 // range of the (sorted) buffer, in do-while form and skipped when empty, with no branch on the
 // kind inside: on llvmpipe a branch inside a loop costs both of its sides (cast_analytic).
+// Each kind's loop is compiled in only for frames with such lights (SHADE_* overrides).
+override SHADE_TUBE_LIGHTS: bool = true;
+override SHADE_ELLIPSE_LIGHTS: bool = true;
+override SHADE_SPHERE_LIGHTS: bool = true;
+
 fn shade_shape_lights(
     p: vec3<f32>,
     t1: vec3<f32>,
@@ -41,7 +46,7 @@ fn shade_shape_lights(
     let identity = mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0));
     let to_local = transpose(mat3x3<f32>(t1, t2, n));
     var radiance = vec3<f32>(0.0);
-    if frame.tube_end > 0u {
+    if SHADE_TUBE_LIGHTS && frame.tube_end > 0u {
         var i = 0u;
         loop {
             let s = shape_lights[i];
@@ -56,7 +61,7 @@ fn shade_shape_lights(
             }
         }
     }
-    if frame.ellipse_end > frame.tube_end {
+    if SHADE_ELLIPSE_LIGHTS && frame.ellipse_end > frame.tube_end {
         var i = frame.tube_end;
         loop {
             let s = shape_lights[i];
@@ -73,7 +78,7 @@ fn shade_shape_lights(
             }
         }
     }
-    if frame.shape_lights > frame.ellipse_end {
+    if SHADE_SPHERE_LIGHTS && frame.shape_lights > frame.ellipse_end {
         var i = frame.ellipse_end;
         loop {
             let s = shape_lights[i];

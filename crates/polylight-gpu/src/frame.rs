@@ -52,7 +52,11 @@ pub struct GpuFrame {
     textured: TexturedBuffers,
     /// How polygon lights meet the horizon (the renderer's at `prepare`, then [`Self::set_horizon`]).
     horizon: polylight::Horizon,
-    /// The shade pipeline's optional blocks this frame needs (its lights and horizon mode).
+    /// The frame uniform last written (its counts pick the variant).
+    uniform: FrameUniform,
+    /// The scene has textured quads (not counted in the uniform).
+    textured_lights: bool,
+    /// The shade pipeline's optional blocks this frame needs (its objects, lights and horizon mode).
     variant: ShadeVariant,
     visibility_group: wgpu::BindGroup,
     shade_group: wgpu::BindGroup,
@@ -174,7 +178,9 @@ impl GpuFrame {
             shape_lights,
             textured,
             horizon,
-            variant: ShadeVariant::of(scene, horizon),
+            uniform,
+            textured_lights: has_textured_lights(scene),
+            variant: ShadeVariant::of(&uniform, has_textured_lights(scene)),
             visibility_group,
             shade_group,
             normal_t_view,
@@ -201,7 +207,9 @@ impl GpuFrame {
         let mut uniform = FrameUniform::new(&scene.camera, self.width, self.height, &data);
         uniform.mesh_pass = u32::from(self.vertex_buffer.is_some());
         uniform.horizon = horizon_code_of(self.horizon);
-        self.variant = ShadeVariant::of(scene, self.horizon);
+        self.uniform = uniform;
+        self.textured_lights = has_textured_lights(scene);
+        self.variant = ShadeVariant::of(&uniform, self.textured_lights);
         queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniform));
         queue.write_buffer(&self.objects, 0, &non_empty(&data.objects));
         let mut regroup = false;
@@ -242,7 +250,8 @@ impl GpuFrame {
     /// approximation (`polylight::Horizon`); rewrites the frame uniform's flag only.
     pub fn set_horizon(&mut self, horizon: polylight::Horizon) {
         self.horizon = horizon;
-        self.variant.sphere_approximation = horizon == polylight::Horizon::SphereApproximation;
+        self.uniform.horizon = horizon_code_of(horizon);
+        self.variant = ShadeVariant::of(&self.uniform, self.textured_lights);
         let offset = std::mem::offset_of!(FrameUniform, horizon) as u64;
         self.renderer.queue.write_buffer(&self.frame_buffer, offset, bytemuck::bytes_of(&horizon_code_of(horizon)));
     }
@@ -447,6 +456,11 @@ impl GpuFrame {
         let bytes = map_read(&self.renderer.device, &self.readback)?;
         Ok(decode(&bytes, self.width, self.height, self.padded_row))
     }
+}
+
+/// Whether `scene` has textured quads (a shade pipeline block of their own).
+fn has_textured_lights(scene: &Scene) -> bool {
+    scene.lights.iter().any(|l| l.texture.is_some())
 }
 
 /// Maps `buffer` (after its copy was submitted), waits, and returns its bytes.

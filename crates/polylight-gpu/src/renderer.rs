@@ -2,8 +2,8 @@
 
 use crate::error::GpuError;
 use crate::frame::{GpuFrame, GpuRender};
-use crate::gpu_types::Vertex;
-use crate::shaders::{SHADE_WGSL, VISIBILITY_WGSL};
+use crate::gpu_types::{FrameUniform, Vertex, horizon_code};
+use crate::shaders::{SHADE_OVERRIDES, SHADE_WGSL, VISIBILITY_WGSL};
 use crate::table::{TableFormat, table_bytes};
 use polylight::{Horizon, LtcTable};
 use polylight_render::{HdrImage, Scene};
@@ -385,11 +385,7 @@ fn shade_pipeline(
     module: &wgpu::ShaderModule,
     variant: ShadeVariant,
 ) -> wgpu::RenderPipeline {
-    let constants = [
-        ("SHADE_SHAPE_LIGHTS", f64::from(u8::from(variant.shape_lights))),
-        ("SHADE_TEXTURED_LIGHTS", f64::from(u8::from(variant.textured_lights))),
-        ("SHADE_SPHERE_APPROXIMATION", f64::from(u8::from(variant.sphere_approximation))),
-    ];
+    let constants = variant.constants();
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("shade"),
         layout: Some(layout),
@@ -414,27 +410,50 @@ fn shade_pipeline(
     })
 }
 
-/// Which optional blocks of the shade pass a frame needs: each `true` compiles that block in.
-/// A block left out is one whose lights the frame does not have, so every variant computes the
-/// same image; fewer blocks make a much faster shader on llvmpipe (measured in the viewer).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+/// Which optional blocks of the shade pass a frame needs: each `true` compiles that block in
+/// (the WGSL override of the same place in [`SHADE_OVERRIDES`]). A block left out is one whose
+/// objects or lights the frame does not have (each block keeps its own runtime condition), so
+/// every variant computes the same image. Fewer blocks make a much faster shader on llvmpipe,
+/// which runs every block of a shader whatever its condition (`examples/pass_timing.rs`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(crate) struct ShadeVariant {
-    /// The scene has shape lights (tubes, disks, ellipses, spheres).
-    pub(crate) shape_lights: bool,
-    /// The scene has textured quads.
-    pub(crate) textured_lights: bool,
-    /// Polygon lights by the sphere approximation.
-    pub(crate) sphere_approximation: bool,
+    /// Blocks in, in the order of [`SHADE_OVERRIDES`].
+    blocks: [bool; SHADE_OVERRIDES.len()],
+}
+
+impl Default for ShadeVariant {
+    /// Every block in: the pipeline compiled at start-up, right for any frame.
+    fn default() -> Self {
+        Self { blocks: [true; SHADE_OVERRIDES.len()] }
+    }
 }
 
 impl ShadeVariant {
-    /// The variant `scene` needs with polygon lights meeting the horizon by `horizon`.
-    pub(crate) fn of(scene: &Scene, horizon: Horizon) -> Self {
+    /// The variant of a frame with `uniform`'s counts and horizon mode; `textured_lights`: the
+    /// frame has textured quads (their count is not in the uniform).
+    pub(crate) fn of(uniform: &FrameUniform, textured_lights: bool) -> Self {
+        let u = uniform;
+        let approximate = u.horizon != horizon_code::CLIP;
         Self {
-            shape_lights: !scene.shape_lights.is_empty(),
-            textured_lights: scene.lights.iter().any(|l| l.texture.is_some()),
-            sphere_approximation: horizon == Horizon::SphereApproximation,
+            blocks: [
+                u.plane_end > 0,
+                u.box_end > u.plane_end,
+                u.sphere_end > u.box_end,
+                u.mesh_pass != 0,
+                !approximate && u.convex_lights > 0,
+                !approximate && u.light_count > u.convex_lights,
+                approximate && u.light_count > 0,
+                u.tube_end > 0,
+                u.ellipse_end > u.tube_end,
+                u.shape_lights > u.ellipse_end,
+                textured_lights,
+            ],
         }
+    }
+
+    /// The pipeline constants of this variant (1 in, 0 out).
+    pub(crate) fn constants(&self) -> Vec<(&'static str, f64)> {
+        SHADE_OVERRIDES.iter().zip(self.blocks).map(|(name, on)| (*name, f64::from(u8::from(on)))).collect()
     }
 }
 

@@ -30,3 +30,22 @@ pub const SHADE_WGSL: &str = concat!(
     include_str!("../shaders/sphere_approximation.wgsl"),
     include_str!("../shaders/texture.wgsl")
 );
+
+/// The shade pass's pipeline-overridable switches, each `bool` (true by default): false compiles
+/// a block out of the pipeline (`renderer::ShadeVariant`). In order: analytic planes, boxes and
+/// spheres (hit.wgsl); the mesh G-buffer read; convex and other polygon lights by exact
+/// clipping; polygon lights by the sphere approximation; tube, ellipse (and disk) and sphere
+/// lights (shape_lights.wgsl); textured quads (texture.wgsl).
+pub const SHADE_OVERRIDES: [&str; 11] = [
+    "SHADE_PLANES",
+    "SHADE_BOXES",
+    "SHADE_SPHERES",
+    "SHADE_MESHES",
+    "SHADE_CONVEX_LIGHTS",
+    "SHADE_GENERAL_LIGHTS",
+    "SHADE_SPHERE_APPROXIMATION",
+    "SHADE_TUBE_LIGHTS",
+    "SHADE_ELLIPSE_LIGHTS",
+    "SHADE_SPHERE_LIGHTS",
+    "SHADE_TEXTURED_LIGHTS",
+];

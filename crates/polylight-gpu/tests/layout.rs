@@ -3,7 +3,7 @@
 //! WGSL struct of the same role.
 
 use polylight_gpu::gpu_types::{FrameUniform, LightData, MaterialData, ObjectData, ShapeLightData};
-use polylight_gpu::shaders::{SHADE_WGSL, SHAPE_FUNCTIONS_WGSL, VISIBILITY_WGSL};
+use polylight_gpu::shaders::{SHADE_OVERRIDES, SHADE_WGSL, SHAPE_FUNCTIONS_WGSL, VISIBILITY_WGSL};
 use std::mem::{offset_of, size_of};
 
 fn module(source: &str, name: &str) -> naga::Module {
@@ -51,15 +51,20 @@ fn every_wgsl_module_validates_and_translates() {
         let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
             .validate(&m)
             .unwrap();
-        // Every value of the shade pass's `SHADE_*` overrides (the pipeline variants wgpu
-        // compiles), overrides resolved first as wgpu does.
-        for variant in 0..8u32 {
+        // The shade pass's `SHADE_*` overrides (the pipeline variants wgpu compiles), resolved
+        // first as wgpu does: all on, all off, and each one alone on and alone off (all 2^11
+        // combinations would take minutes; each block is independent of the others).
+        let count = SHADE_OVERRIDES.len();
+        let variants: Vec<u32> = if name == "shade" {
+            let all = (1u32 << count) - 1;
+            [all, 0].into_iter().chain((0..count).flat_map(|bit| [1 << bit, all & !(1 << bit)])).collect()
+        } else {
+            vec![0]
+        };
+        for variant in variants {
             let mut constants = naga::back::PipelineConstants::default();
             if name == "shade" {
-                for (bit, key) in ["SHADE_SHAPE_LIGHTS", "SHADE_TEXTURED_LIGHTS", "SHADE_SPHERE_APPROXIMATION"]
-                    .into_iter()
-                    .enumerate()
-                {
+                for (bit, key) in SHADE_OVERRIDES.into_iter().enumerate() {
                     constants.insert(key.to_owned(), f64::from((variant >> bit) & 1));
                 }
             }
