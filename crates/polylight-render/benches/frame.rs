@@ -17,8 +17,9 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use polylight::LtcTable;
-use polylight_render::camera_ray::CameraRays;
+use polylight_render::camera_ray::{CameraRays, RayRows};
 use polylight_render::cpu::{render_cpu_scalar, visibility_row};
+use polylight_render::intersect::RowScratch;
 use polylight_render::simd::{GBuffer, KernelLight, MaterialTables, shade_gbuffer};
 use polylight_render::{Scene, SceneGeometry, render_cpu};
 use rayon::prelude::*;
@@ -83,13 +84,13 @@ const CROSSING: &str = "[[light]]\nshape = \"rectangle\"\ntranslation = [0, 0, -
 
 /// The G-buffer rows of `scene` at W x H.
 fn gbuffer_rows(scene: &Scene) -> Vec<GBuffer> {
-    let rays = CameraRays::new(&scene.camera, W, H);
+    let rays = RayRows::new(CameraRays::new(&scene.camera, W, H));
     let geometry = SceneGeometry::new(scene);
     (0..H)
         .into_par_iter()
-        .map(|y| {
+        .map_init(RowScratch::default, |scratch, y| {
             let mut g = GBuffer::with_capacity(W as usize);
-            visibility_row(&geometry, &rays, scene.camera.position, y, W, &mut g);
+            visibility_row(&geometry, &rays, scene.camera.position, y, W, &mut g, scratch);
             g
         })
         .collect()

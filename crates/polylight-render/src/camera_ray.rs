@@ -60,4 +60,65 @@ impl CameraRays {
         let sy = (1.0 - 2.0 * (f64::from(y) + 0.5) / h) * self.tan_half_fov;
         Ray { origin: self.origin, dir: (self.forward + self.right * sx + self.up * sy).normalize() }
     }
+
+    /// The camera's origin (every ray starts there).
+    #[must_use]
+    pub fn origin(&self) -> DVec3 {
+        self.origin
+    }
+}
+
+/// [`CameraRays`] a row at a time: the directions of a whole image row as three f64 arrays,
+/// bit for bit those of [`CameraRays::ray`] (the same operations in the same order) but with
+/// the per-column part `forward + right sx` computed once per image instead of once per pixel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RayRows {
+    rays: CameraRays,
+    /// `forward + right sx` per column, x, y, z.
+    columns: [Vec<f64>; 3],
+}
+
+impl RayRows {
+    /// The rows of `rays`.
+    #[must_use]
+    pub fn new(rays: CameraRays) -> Self {
+        let (w, h) = (f64::from(rays.width), f64::from(rays.height));
+        let mut columns = [(); 3].map(|()| Vec::with_capacity(rays.width as usize));
+        for x in 0..rays.width {
+            let sx = (2.0 * (f64::from(x) + 0.5) / w - 1.0) * rays.tan_half_fov * (w / h);
+            let c = rays.forward + rays.right * sx;
+            for (column, c) in columns.iter_mut().zip(c.to_array()) {
+                column.push(c);
+            }
+        }
+        Self { rays, columns }
+    }
+
+    /// The rays' origin and camera.
+    #[must_use]
+    pub fn rays(&self) -> &CameraRays {
+        &self.rays
+    }
+
+    /// The unit directions of pixels `0..width` of row `y` (`width` at most the image's) into
+    /// `dir` (x, y, z; resized to `width`).
+    pub fn row(&self, y: u32, width: u32, dir: &mut [Vec<f64>; 3]) {
+        let h = f64::from(self.rays.height);
+        let sy = (1.0 - 2.0 * (f64::from(y) + 0.5) / h) * self.rays.tan_half_fov;
+        let up = self.rays.up * sy;
+        let n = (width.min(self.rays.width)) as usize;
+        for d in dir.iter_mut() {
+            d.resize(n, 0.0);
+        }
+        let [cx, cy, cz] = &self.columns;
+        let [dx, dy, dz] = dir;
+        // Branch-free and in slices of one length, so the compiler vectorises it.
+        let (cx, cy, cz, dx, dy, dz) = (&cx[..n], &cy[..n], &cz[..n], &mut dx[..n], &mut dy[..n], &mut dz[..n]);
+        for i in 0..n {
+            // `DVec3::normalize`: `v * (1 / sqrt(v . v))`, the dot as `(x x + y y) + z z`.
+            let (x, y, z) = (cx[i] + up.x, cy[i] + up.y, cz[i] + up.z);
+            let recip = 1.0 / (x * x + y * y + z * z).sqrt();
+            (dx[i], dy[i], dz[i]) = (x * recip, y * recip, z * recip);
+        }
+    }
 }

@@ -28,9 +28,9 @@
 //! same f64 calls as [`shade_point`]; each point's frame and lobe are set up once for all of
 //! them.
 
-use crate::camera_ray::CameraRays;
+use crate::camera_ray::{CameraRays, RayRows};
 use crate::hdr_image::HdrImage;
-use crate::intersect::{Hit, SceneGeometry};
+use crate::intersect::{Hit, RowScratch, SceneGeometry};
 use crate::simd::{
     GBuffer, KernelLight, LaneShapeLight, MaterialTables, ShapeMaterials, shade_gbuffer, shade_shape_row,
 };
@@ -57,7 +57,7 @@ pub struct CpuRender {
 /// computes [`shade_point`] in f32 (see [`crate::simd`] for how close it is).
 #[must_use]
 pub fn render_cpu(scene: &Scene, width: u32, height: u32) -> CpuRender {
-    let rays = CameraRays::new(&scene.camera, width, height);
+    let rays = RayRows::new(CameraRays::new(&scene.camera, width, height));
     let geometry = SceneGeometry::new(scene);
     let tables = MaterialTables::new(LtcTable::ggx(), &scene.materials);
     // Textured quads are shaded with the scalar core calls, like the shape lights.
@@ -80,10 +80,13 @@ pub fn render_cpu(scene: &Scene, width: u32, height: u32) -> CpuRender {
         .par_chunks_mut(row_len)
         .enumerate()
         .map_init(
-            || (GBuffer::with_capacity(row_len), Vec::with_capacity(row_len), OtherLights::default()),
-            |(gbuffer, hits, other), (y, row)| {
+            || {
+                let buffers = (GBuffer::with_capacity(row_len), RowScratch::default());
+                (buffers, Vec::with_capacity(row_len), OtherLights::default())
+            },
+            |((gbuffer, scratch), hits, other), (y, row)| {
                 let keep = scalar_only.then_some(&mut *hits);
-                visibility_row_keeping(&geometry, &rays, eye, y as u32, row.len() as u32, gbuffer, keep);
+                visibility_row_keeping(&geometry, &rays, eye, y as u32, row.len() as u32, (gbuffer, scratch), keep);
                 let mut non_finite = shade_gbuffer(gbuffer, &tables, &lights, row);
                 if scalar_only {
                     non_finite += other.add(&others, hits, eye, row);
@@ -151,42 +154,43 @@ fn add_rows(row: &mut [[f32; 3]], hits: &[Option<Hit>], extra: &[DVec3]) -> usiz
     non_finite
 }
 
-/// Primary visibility of image row `y` (pixels `0..width`): casts the pixel-centre rays and
+/// Primary visibility of image row `y` (pixels `0..width`): casts the pixel-centre rays (a
+/// row at a time, [`SceneGeometry::intersect_row`], with `scratch` its reusable buffers) and
 /// writes the hits, relative to `eye`, into `gbuffer` (cleared first, padded after).
 pub fn visibility_row(
     geometry: &SceneGeometry,
-    rays: &CameraRays,
+    rays: &RayRows,
     eye: DVec3,
     y: u32,
     width: u32,
     gbuffer: &mut GBuffer,
+    scratch: &mut RowScratch,
 ) {
-    visibility_row_keeping(geometry, rays, eye, y, width, gbuffer, None);
+    visibility_row_keeping(geometry, rays, eye, y, width, (gbuffer, scratch), None);
 }
 
 /// [`visibility_row`] that also keeps the f64 hits (one per pixel) in `hits` when given.
 fn visibility_row_keeping(
     geometry: &SceneGeometry,
-    rays: &CameraRays,
+    rays: &RayRows,
     eye: DVec3,
     y: u32,
     width: u32,
-    gbuffer: &mut GBuffer,
+    (gbuffer, scratch): (&mut GBuffer, &mut RowScratch),
     mut hits: Option<&mut Vec<Option<Hit>>>,
 ) {
-    gbuffer.clear();
+    gbuffer.reset(width as usize);
     if let Some(hits) = hits.as_deref_mut() {
         hits.clear();
     }
-    for x in 0..width {
-        let ray = rays.ray(x, y);
-        let hit = geometry.intersect(&ray);
-        gbuffer.push(hit.as_ref(), eye);
+    let mut x = 0;
+    geometry.intersect_row(rays, y, width, scratch, |hit| {
+        gbuffer.set(x, hit.as_ref(), eye);
+        x += 1;
         if let Some(hits) = hits.as_deref_mut() {
             hits.push(hit);
         }
-    }
-    gbuffer.pad();
+    });
 }
 
 /// The scalar f64 renderer: [`shade_point`] at every pixel, rows in parallel. The reference

@@ -10,6 +10,7 @@
 
 mod mesh_bvh;
 mod primitives;
+mod row;
 mod triangle;
 
 use crate::camera_ray::Ray;
@@ -17,6 +18,7 @@ use crate::{Scene, Shape};
 use glam::{DAffine3, DMat3, DVec3};
 use mesh_bvh::MeshBvh;
 use primitives::{hit_box, hit_plane, hit_sphere};
+pub use row::RowScratch;
 
 /// Hits closer than this along a ray (in world units) are ignored.
 pub const T_MIN: f64 = 1e-9;
@@ -45,6 +47,8 @@ struct Prepared {
     world_to_local: DAffine3,
     /// `A^-T`: local normals to world normals.
     normal_to_world: DMat3,
+    /// A plane's world normal, `normalize(A^-T y)` (before facing the ray).
+    plane_normal: DVec3,
     material: usize,
 }
 
@@ -66,10 +70,12 @@ impl SceneGeometry {
             .filter(|o| !matches!(o.shape, Shape::Mesh(_)))
             .map(|o| {
                 let m = o.transform.matrix();
+                let normal_to_world = m.matrix3.inverse().transpose();
                 Prepared {
                     shape: o.shape,
                     world_to_local: m.inverse(),
-                    normal_to_world: m.matrix3.inverse().transpose(),
+                    normal_to_world,
+                    plane_normal: (normal_to_world * DVec3::Y).normalize(),
                     material: o.material,
                 }
             })

@@ -1,12 +1,15 @@
-//! The fast CPU shading path: a structure-of-arrays f32 kernel over eight pixels at a time
-//! (`wide::f32x8`), computing what [`crate::shade_point`] computes in f64.
+//! The fast CPU shading path: a structure-of-arrays f32 kernel over four or eight pixels at a
+//! time (SSE2 or, chosen at run time, AVX2 lanes), computing what [`crate::shade_point`]
+//! computes in f64.
 //!
 //! - [`gbuffer`]: primary visibility's output (eye-relative position, normal, material).
 //! - [`table`]: the LTC table pre-filtered per material and looked up per lane, bit-exact with
 //!   [`polylight::LtcTable::lookup`].
 //! - [`clip`]: horizon clipping of a streamed contour without per-lane branches.
 //! - [`edge`]: the fast edge integral.
-//! - [`kernel`]: the shading of a G-buffer by every light.
+//! - [`kernel`]: the shading of a G-buffer by every light, generic over the lane type
+//!   ([`lanes::Lane`]: `wide::f32x4` in the portable build, AVX registers on the AVX2 path), and
+//!   [`dispatch`]: the run-time choice between the two.
 //! - [`shapes`]: the shape lights (tube, disk, ellipse, sphere) in f64 lanes ([`lanes64`]):
 //!   [`mod@line`], [`ellipse`], [`sphere`], [`horizon`], the core's math four points at a time.
 //!
@@ -15,6 +18,7 @@
 //! edge); the tests state the bound.
 
 pub mod clip;
+pub mod dispatch;
 pub mod edge;
 pub mod ellipse;
 pub mod gbuffer;
@@ -28,8 +32,9 @@ pub mod shapes;
 pub mod sphere;
 pub mod table;
 
+pub use dispatch::{KernelPath, shade_gbuffer, shade_gbuffer_on};
 pub use gbuffer::{GBuffer, MISS};
-pub use kernel::{shade_chunk, shade_gbuffer};
+pub use kernel::{shade_chunk, shade_gbuffer_lanes};
 pub use light::KernelLight;
 pub use shapes::{LaneShapeLight, ShapeMaterials, shade_shape_row};
 pub use table::MaterialTables;

@@ -11,27 +11,27 @@
 //! of the clipped region (see `polylight::polygon::clip_to_upper_hemisphere`).
 
 use super::edge::edge_z;
-use super::lanes::{Lanes, NONE, V3, not};
+use super::lanes::{Lane, V3, not};
 
 /// A consumer of contour segments `a -> b`, present in the lanes of a mask.
-pub trait SegmentSink {
+pub trait SegmentSink<L: Lane> {
     /// Takes the segment `a -> b` in the lanes where `present` is set.
-    fn segment(&mut self, a: V3, b: V3, present: Lanes);
+    fn segment(&mut self, a: V3<L>, b: V3<L>, present: L);
 }
 
 /// The z component of the vector form factor of the segments received, unclipped: each
 /// segment's endpoints are normalised and its edge integral added ([`edge_z`]).
 #[derive(Clone, Copy, Debug, Default)]
-pub struct EdgeSum {
+pub struct EdgeSum<L> {
     /// Sum of the edge integrals so far (lanes without a segment add 0).
-    pub sum: Lanes,
+    pub sum: L,
 }
 
-impl SegmentSink for EdgeSum {
+impl<L: Lane> SegmentSink<L> for EdgeSum<L> {
     #[inline(always)]
-    fn segment(&mut self, a: V3, b: V3, present: Lanes) {
+    fn segment(&mut self, a: V3<L>, b: V3<L>, present: L) {
         let e = edge_z(a.normalize_or_zero(), b.normalize_or_zero());
-        self.sum += present.select(e, Lanes::ZERO);
+        self.sum += present.select(e, L::ZERO);
     }
 }
 
@@ -39,9 +39,9 @@ impl SegmentSink for EdgeSum {
 #[derive(Debug)]
 pub struct Tee<'a, A, B>(pub &'a mut A, pub &'a mut B);
 
-impl<A: SegmentSink, B: SegmentSink> SegmentSink for Tee<'_, A, B> {
+impl<L: Lane, A: SegmentSink<L>, B: SegmentSink<L>> SegmentSink<L> for Tee<'_, A, B> {
     #[inline(always)]
-    fn segment(&mut self, a: V3, b: V3, present: Lanes) {
+    fn segment(&mut self, a: V3<L>, b: V3<L>, present: L) {
         self.0.segment(a, b, present);
         self.1.segment(a, b, present);
     }
@@ -49,33 +49,33 @@ impl<A: SegmentSink, B: SegmentSink> SegmentSink for Tee<'_, A, B> {
 
 /// The streaming clipper's state: the pending exit crossing and the first entry crossing, per lane.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct HorizonClip {
-    pending_exit: V3,
-    has_pending: Lanes,
-    first_entry: V3,
-    has_first: Lanes,
+pub struct HorizonClip<L> {
+    pending_exit: V3<L>,
+    has_pending: L,
+    first_entry: V3<L>,
+    has_first: L,
 }
 
 /// Where the segment `a -> b` meets `z = 0`, `t = a.z / (a.z - b.z)` from `a` as in the scalar
 /// clipper (meaningful in the lanes where exactly one end is below).
 #[inline(always)]
-fn crossing(a: V3, b: V3) -> V3 {
+fn crossing<L: Lane>(a: V3<L>, b: V3<L>) -> V3<L> {
     let t = a.z / (a.z - b.z);
-    V3 { x: a.x + (b.x - a.x) * t, y: a.y + (b.y - a.y) * t, z: Lanes::ZERO }
+    V3 { x: a.x + (b.x - a.x) * t, y: a.y + (b.y - a.y) * t, z: L::ZERO }
 }
 
-impl HorizonClip {
+impl<L: Lane> HorizonClip<L> {
     /// A clipper at the start of a contour.
     #[must_use]
     pub fn new() -> Self {
-        Self { has_pending: NONE, has_first: NONE, ..Self::default() }
+        Self { has_pending: L::ZERO, has_first: L::ZERO, ..Self::default() }
     }
 
     /// Clips the next segment of the contour and passes the clipped contour's segments on to
     /// `sink` (a closing segment first when the contour re-enters).
     #[inline(always)]
-    pub fn segment<S: SegmentSink>(&mut self, a: V3, b: V3, present: Lanes, sink: &mut S) {
-        let zero = Lanes::ZERO;
+    pub fn segment<S: SegmentSink<L>>(&mut self, a: V3<L>, b: V3<L>, present: L, sink: &mut S) {
+        let zero = L::ZERO;
         let a_in = a.z.simd_ge(zero) & present;
         let b_in = b.z.simd_ge(zero) & present;
         let crosses = a_in ^ b_in;
@@ -109,7 +109,7 @@ impl HorizonClip {
     /// Ends the contour: closes the last exit to the first entry where the contour started
     /// below the plane.
     #[inline(always)]
-    pub fn finish<S: SegmentSink>(&mut self, sink: &mut S) {
+    pub fn finish<S: SegmentSink<L>>(&mut self, sink: &mut S) {
         let close = self.has_pending & self.has_first;
         if close.any() {
             sink.segment(self.pending_exit, self.first_entry, close);
@@ -121,46 +121,46 @@ impl HorizonClip {
 /// `z >= 0`, then the contour integral: the second half of the LTC integral (Heitz et al. 2016,
 /// eq. 10), fed with the light already clipped to the true horizon.
 #[derive(Clone, Copy, Debug)]
-pub struct LtcClipSum {
+pub struct LtcClipSum<L> {
     /// `(x, y, z, w)` of `M^-1` per lane.
-    pub m_inv: [Lanes; 4],
-    clip: HorizonClip,
+    pub m_inv: [L; 4],
+    clip: HorizonClip<L>,
     /// The clipped image's edge integrals.
-    pub sum: EdgeSum,
+    pub sum: EdgeSum<L>,
 }
 
-impl LtcClipSum {
+impl<L: Lane> LtcClipSum<L> {
     /// A fresh integral under `m_inv`.
     #[must_use]
-    pub fn new(m_inv: [Lanes; 4]) -> Self {
+    pub fn new(m_inv: [L; 4]) -> Self {
         Self { m_inv, clip: HorizonClip::new(), sum: EdgeSum::default() }
     }
 
     /// `M^-1 p`.
     #[inline(always)]
     #[must_use]
-    pub fn transform(&self, p: V3) -> V3 {
+    pub fn transform(&self, p: V3<L>) -> V3<L> {
         let [x, y, z, w] = self.m_inv;
         V3 { x: x * p.x + z * p.z, y: p.y, z: y * p.x + w * p.z }
     }
 
     /// Clips an already transformed segment.
     #[inline(always)]
-    pub fn transformed_segment(&mut self, a: V3, b: V3, present: Lanes) {
+    pub fn transformed_segment(&mut self, a: V3<L>, b: V3<L>, present: L) {
         self.clip.segment(a, b, present, &mut self.sum);
     }
 
     /// Closes the contour and returns the sum of edge integrals.
     #[inline(always)]
-    pub fn finish(mut self) -> Lanes {
+    pub fn finish(mut self) -> L {
         self.clip.finish(&mut self.sum);
         self.sum.sum
     }
 }
 
-impl SegmentSink for LtcClipSum {
+impl<L: Lane> SegmentSink<L> for LtcClipSum<L> {
     #[inline(always)]
-    fn segment(&mut self, a: V3, b: V3, present: Lanes) {
+    fn segment(&mut self, a: V3<L>, b: V3<L>, present: L) {
         let (a, b) = (self.transform(a), self.transform(b));
         self.transformed_segment(a, b, present);
     }

@@ -1,15 +1,15 @@
 //! The z component of one edge's contour integral, one chunk of lanes at a time.
 
-use super::lanes::{Lanes, V3};
+use super::lanes::{Lane, V3};
 
 /// The rational part of [`polylight::polygon::theta_over_sin_fast`] in f32 lanes: Hill and
 /// Heitz's fit of `theta / sin(theta) / (2 pi)` from `y = |cos(theta)|` ("Real-Time Area
 /// Lighting: a Journey from Research to Production", SIGGRAPH 2016 course).
 #[inline(always)]
 #[must_use]
-pub fn theta_over_sin_fit(y: Lanes) -> Lanes {
-    let a = Lanes::splat(0.8543985) + (Lanes::splat(0.4965155) + Lanes::splat(0.0145206) * y) * y;
-    let b = Lanes::splat(3.417594) + (Lanes::splat(4.1616724) + y) * y;
+pub fn theta_over_sin_fit<L: Lane>(y: L) -> L {
+    let a = L::splat(0.8543985) + (L::splat(0.4965155) + L::splat(0.0145206) * y) * y;
+    let b = L::splat(3.417594) + (L::splat(4.1616724) + y) * y;
     a / b
 }
 
@@ -25,11 +25,11 @@ pub fn theta_over_sin_fit(y: Lanes) -> Lanes {
 /// against `eps / sin` for the cross product.
 #[inline(always)]
 #[must_use]
-pub fn edge_z(a: V3, b: V3) -> Lanes {
+pub fn edge_z<L: Lane>(a: V3<L>, b: V3<L>) -> L {
     let cross_z = a.x * b.y - a.y * b.x;
     let x = a.dot(b);
     let v = theta_over_sin_fit(x.abs());
-    let positive = x.simd_gt(Lanes::ZERO);
+    let positive = x.simd_gt(L::ZERO);
     // Edges spanning more than 90 degrees are rare for lights at any distance: pay for the
     // square root only when a lane has one.
     if positive.all() {
@@ -37,7 +37,7 @@ pub fn edge_z(a: V3, b: V3) -> Lanes {
     }
     let cross_x = a.y * b.z - a.z * b.y;
     let cross_y = a.z * b.x - a.x * b.z;
-    let sin2 = (cross_x * cross_x + cross_y * cross_y + cross_z * cross_z).max(Lanes::splat(1e-7));
-    let far = Lanes::splat(0.5) / sin2.sqrt() - v;
+    let sin2 = (cross_x * cross_x + cross_y * cross_y + cross_z * cross_z).max(L::splat(1e-7));
+    let far = L::splat(0.5) / sin2.sqrt() - v;
     cross_z * positive.select(v, far)
 }

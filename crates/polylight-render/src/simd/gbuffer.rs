@@ -35,6 +35,39 @@ impl GBuffer {
         self.len = 0;
     }
 
+    /// Holds `len` pixels, padded with misses to a multiple of 8 lanes: [`Self::set`] must then
+    /// write each of the `len` (which keep whatever they held before until then: a buffer reused
+    /// for rows of one width is not refilled).
+    pub fn reset(&mut self, len: usize) {
+        let padded = len.next_multiple_of(8);
+        self.position.iter_mut().chain(&mut self.normal).for_each(|v| v.resize(padded, 0.0));
+        self.material.resize(padded, MISS);
+        self.len = len;
+        for i in len..padded {
+            self.set(i, None, DVec3::ZERO);
+        }
+    }
+
+    /// Writes pixel `i` (below the length given to [`Self::reset`]): a hit seen from `eye`, or a
+    /// miss; what [`Self::push`] appends.
+    #[inline]
+    pub fn set(&mut self, i: usize, hit: Option<&Hit>, eye: DVec3) {
+        let Some(hit) = hit else {
+            let [px, py, pz] = &mut self.position;
+            (px[i], py[i], pz[i]) = (0.0, 0.0, 0.0);
+            let [nx, ny, nz] = &mut self.normal;
+            (nx[i], ny[i], nz[i]) = (0.0, 0.0, 1.0);
+            self.material[i] = MISS;
+            return;
+        };
+        let p = hit.position - eye;
+        let [px, py, pz] = &mut self.position;
+        (px[i], py[i], pz[i]) = (p.x as f32, p.y as f32, p.z as f32);
+        let [nx, ny, nz] = &mut self.normal;
+        (nx[i], ny[i], nz[i]) = (hit.normal.x as f32, hit.normal.y as f32, hit.normal.z as f32);
+        self.material[i] = hit.material as u32;
+    }
+
     /// Appends a pixel: a hit seen from `eye`, or a miss.
     pub fn push(&mut self, hit: Option<&Hit>, eye: DVec3) {
         match hit {

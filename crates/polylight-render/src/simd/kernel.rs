@@ -14,15 +14,18 @@
 use super::clip::{EdgeSum, HorizonClip, LtcClipSum, SegmentSink, Tee};
 use super::edge::edge_z;
 use super::gbuffer::{GBuffer, MISS};
-use super::lanes::{ALL, LANES, Lanes, NONE, UintLanes, V3, not};
+use super::lanes::{Lane, MAX_LANES, V3, not};
 use super::light::KernelLight;
 use super::table::MaterialTables;
+use polylight::polygon::MAX_VERTICES;
 
-/// Shades the pixels of `gbuffer` into `out` (radiance toward the eye, linear RGB; misses and
-/// views at or below the horizon are black, as in `cpu::shade_point`). Non-finite results are
-/// written as 0 and counted; returns the count. `out` holds at least `gbuffer.len()` pixels;
-/// `gbuffer` must be padded ([`GBuffer::pad`]).
-pub fn shade_gbuffer(
+/// Shades the pixels of `gbuffer` into `out` with the lane type `L` (radiance toward the eye,
+/// linear RGB; misses and views at or below the horizon are black, as in `cpu::shade_point`).
+/// Non-finite results are written as 0 and counted; returns the count. `out` holds at least
+/// `gbuffer.len()` pixels; `gbuffer` must be padded ([`GBuffer::pad`]). Inlined so that the
+/// caller's target features apply (the AVX2 path of [`super::dispatch`]).
+#[inline(always)]
+pub fn shade_gbuffer_lanes<L: Lane>(
     gbuffer: &GBuffer,
     tables: &MaterialTables,
     lights: &[KernelLight],
@@ -30,21 +33,27 @@ pub fn shade_gbuffer(
 ) -> usize {
     let mut non_finite = 0;
     let len = gbuffer.len().min(out.len());
-    let lanes = |v: &Vec<f32>, i: usize| Lanes::new(v[i..i + LANES].try_into().expect("padded G-buffer"));
-    for start in (0..len).step_by(LANES) {
-        let [px, py, pz] = &gbuffer.position;
-        let [nx, ny, nz] = &gbuffer.normal;
-        let p = V3 { x: lanes(px, start), y: lanes(py, start), z: lanes(pz, start) };
-        let n = V3 { x: lanes(nx, start), y: lanes(ny, start), z: lanes(nz, start) };
-        let material: [u32; LANES] = gbuffer.material[start..start + LANES].try_into().expect("padded G-buffer");
+    if lights.is_empty() {
+        // Nothing lights the scene: every pixel is black (what the chunks would compute).
+        out[..len].fill([0.0; 3]);
+        return 0;
+    }
+    let [px, py, pz] = &gbuffer.position;
+    let [nx, ny, nz] = &gbuffer.normal;
+    for start in (0..len).step_by(L::N) {
+        let end = start + L::N;
+        let p = V3 { x: L::load(&px[start..end]), y: L::load(&py[start..end]), z: L::load(&pz[start..end]) };
+        let n = V3 { x: L::load(&nx[start..end]), y: L::load(&ny[start..end]), z: L::load(&nz[start..end]) };
+        let material = &gbuffer.material[start..start + L::N];
         let rgb = shade_chunk(p, n, material, tables, lights);
         let finite = (rgb[0].is_finite() & rgb[1].is_finite() & rgb[2].is_finite()).to_bitmask();
-        let rgb = rgb.map(Lanes::to_array);
-        let pixels = &mut out[start..len.min(start + LANES)];
-        if finite == (1 << LANES) - 1 && pixels.len() == LANES {
-            // The common case: a whole chunk of finite pixels, interleaved without branches.
-            let interleaved: [f32; 3 * LANES] = std::array::from_fn(|i| rgb[i % 3][i / 3]);
-            pixels.as_flattened_mut().copy_from_slice(&interleaved);
+        let rgb = [rgb[0].to_lanes(), rgb[1].to_lanes(), rgb[2].to_lanes()];
+        let pixels = &mut out[start..len.min(start + L::N)];
+        if finite == (1 << L::N) - 1 {
+            // The common case: a chunk of finite pixels, interleaved without branches.
+            for (l, pixel) in pixels.iter_mut().enumerate() {
+                *pixel = [rgb[0][l], rgb[1][l], rgb[2][l]];
+            }
             continue;
         }
         for (l, pixel) in pixels.iter_mut().enumerate() {
@@ -62,33 +71,37 @@ pub fn shade_gbuffer(
 /// `n.any_orthonormal_vector()` as glam computes it (Duff et al., "Building an Orthonormal
 /// Basis, Revisited", JCGT 2017): the tangent at exactly normal incidence.
 #[inline(always)]
-fn any_orthonormal(n: V3) -> V3 {
-    let sign = Lanes::ONE.copysign(n.z);
-    let a = -Lanes::ONE / (sign + n.z);
+fn any_orthonormal<L: Lane>(n: V3<L>) -> V3<L> {
+    let sign = L::ONE.copysign(n.z);
+    let a = -L::ONE / (sign + n.z);
     let b = n.x * n.y * a;
-    V3 { x: Lanes::ONE + sign * n.x * n.x * a, y: sign * b, z: -sign * n.x }
+    V3 { x: L::ONE + sign * n.x * n.x * a, y: sign * b, z: -sign * n.x }
 }
 
-/// Radiance of a chunk of pixels at eye-relative positions `p` with unit normals `n`.
+/// Radiance of a chunk of pixels at eye-relative positions `p` with unit normals `n` and
+/// materials `material` (one per lane, [`MISS`] for none).
 #[inline(always)]
 #[must_use]
-pub fn shade_chunk(
-    p: V3,
-    n: V3,
-    material: [u32; LANES],
+pub fn shade_chunk<L: Lane>(
+    p: V3<L>,
+    n: V3<L>,
+    material: &[u32],
     tables: &MaterialTables,
     lights: &[KernelLight],
-) -> [Lanes; 3] {
-    let zero = Lanes::ZERO;
-    let miss = UintLanes::new(material).simd_eq(UintLanes::splat(MISS));
-    let hit = not(Lanes::from_bits(miss));
+) -> [L; 3] {
+    let zero = L::ZERO;
+    let hit = L::mask_from(|l| material[l] != MISS);
     let mut rgb = [zero; 3];
     if hit.none() {
         return rgb;
     }
-    let material = if miss.none() { material } else { material.map(|m| if m == MISS { 0 } else { m }) };
+    let mut hit_material = [0u32; MAX_LANES];
+    for (m, &h) in hit_material.iter_mut().zip(material) {
+        *m = if h == MISS { 0 } else { h };
+    }
+    let material = &hit_material[..L::N];
     // The frame of `ShadingFrame::new(n, -p)`.
-    let v = p.scale(-Lanes::ONE / p.dot(p).sqrt());
+    let v = p.scale(-L::ONE / p.dot(p).sqrt());
     let cos_theta = n.dot(v);
     let valid = hit & cos_theta.simd_gt(zero);
     if valid.none() {
@@ -96,22 +109,24 @@ pub fn shade_chunk(
     }
     let tangent = v.minus(n.scale(cos_theta));
     let t_len2 = tangent.dot(tangent);
-    let has_tangent = t_len2.simd_gt(Lanes::splat(1e-30));
-    let mut t1 = tangent.scale(Lanes::ONE / t_len2.sqrt());
+    let has_tangent = t_len2.simd_gt(L::splat(1e-30));
+    let mut t1 = tangent.scale(L::ONE / t_len2.sqrt());
     if !(has_tangent | not(valid)).all() {
         t1 = V3::select(has_tangent, t1, any_orthonormal(n));
     }
     let t2 = n.cross(t1);
     let entry = tables.lookup_lanes(material, cos_theta);
-    let colors = tables.colors(material);
-    let specular_albedo: [Lanes; 3] =
-        std::array::from_fn(|c| colors[c] * entry.norm + (Lanes::ONE - colors[c]) * entry.fresnel);
+    let colors: [L; 6] = tables.colors(material);
+    let mut specular_albedo = [zero; 3];
+    for (albedo, f0) in specular_albedo.iter_mut().zip(colors) {
+        *albedo = f0 * entry.norm + (L::ONE - f0) * entry.fresnel;
+    }
     let diffuse_color = [colors[3], colors[4], colors[5]];
     // p in the local frame: a vertex L maps to R L - R p.
     let p_local = V3 { x: t1.dot(p), y: t2.dot(p), z: n.dot(p) };
     for light in lights {
         let normal = V3::splat(light.normal);
-        let side = normal.dot(p) - Lanes::splat(light.plane);
+        let side = normal.dot(p) - L::splat(light.plane);
         // A one-sided light lights its normal's side only; a point in the light's plane sees
         // none of it (both exactly 0 in the scalar path).
         let side_ok = if light.two_sided { side.simd_ne(zero) } else { side.simd_gt(zero) };
@@ -119,47 +134,62 @@ pub fn shade_chunk(
         if lanes.none() {
             continue;
         }
-        let vertices = &light.vertices[..light.len];
-        // Vertex `w` relative to each point, in its local frame: `R w - R p`. Cheap enough to
-        // recompute in each pass, which keeps every pass in registers.
-        let local = |k: usize| {
-            let w = V3::splat(vertices[k]);
-            V3 { x: t1.dot(w) - p_local.x, y: t2.dot(w) - p_local.y, z: n.dot(w) - p_local.z }
-        };
+        let frame = Frame { t1, t2, n, p_local };
         let m_inv = entry.m_inv;
+        let vertices = &light.vertices[..light.len];
         let integrals = match vertices.len() {
-            3 => integrals_n::<3>(&local, m_inv, lanes),
-            4 => integrals_n::<4>(&local, m_inv, lanes),
-            5 => integrals_n::<5>(&local, m_inv, lanes),
-            6 => integrals_n::<6>(&local, m_inv, lanes),
-            count => integrals(count, local, m_inv, lanes),
+            3 => integrals_n::<_, 3>(&frame, vertices, m_inv, lanes),
+            4 => integrals_n::<_, 4>(&frame, vertices, m_inv, lanes),
+            5 => integrals_n::<_, 5>(&frame, vertices, m_inv, lanes),
+            6 => integrals_n::<_, 6>(&frame, vertices, m_inv, lanes),
+            _ => {
+                let mut local = [V3::default(); MAX_VERTICES];
+                for (v, w) in local.iter_mut().zip(vertices) {
+                    *v = frame.vertex(*w);
+                }
+                integrals(&local[..vertices.len()], m_inv, lanes)
+            }
         };
         let Some((lanes, diffuse, specular)) = integrals else { continue };
         // Seen from its front (side > 0) a light is counter-clockwise from the origin: flip it.
-        let orientation = side.simd_gt(zero).select(-Lanes::ONE, Lanes::ONE);
+        let orientation = side.simd_gt(zero).select(-L::ONE, L::ONE);
         let diffuse = lanes.select((orientation * diffuse).max(zero), zero);
         let specular = lanes.select((orientation * specular).max(zero), zero);
         for c in 0..3 {
-            let radiance = Lanes::splat(light.radiance[c]);
+            let radiance = L::splat(light.radiance[c]);
             rgb[c] += radiance * (diffuse_color[c] * diffuse + specular_albedo[c] * specular);
         }
     }
     rgb
 }
 
-/// Both integrals of a `count`-gon (vertex `k` is `local(k)`) in `lanes`, and the lanes that
+/// Each lane's local shading frame `(T1, T2, N)` and its point `R p` in it.
+struct Frame<L> {
+    t1: V3<L>,
+    t2: V3<L>,
+    n: V3<L>,
+    p_local: V3<L>,
+}
+
+impl<L: Lane> Frame<L> {
+    /// The eye-relative vertex `w` relative to each lane's point, in its local frame:
+    /// `R w - R p`. (A method, not a closure: closures may be left out of line, without the
+    /// AVX2 path's target features.)
+    #[inline(always)]
+    fn vertex(&self, w: [f32; 3]) -> V3<L> {
+        let w = V3::splat(w);
+        V3 { x: self.t1.dot(w) - self.p_local.x, y: self.t2.dot(w) - self.p_local.y, z: self.n.dot(w) - self.p_local.z }
+    }
+}
+
+/// Both integrals of a `count`-gon (vertex `k` is `local[k]`) in `lanes`, and the lanes that
 /// see some of it above the horizon (`None` when none does: exactly 0, as in the scalar path).
 #[inline(always)]
-fn integrals(
-    count: usize,
-    local: impl Fn(usize) -> V3,
-    m_inv: [Lanes; 4],
-    lanes: Lanes,
-) -> Option<(Lanes, Lanes, Lanes)> {
-    let zero = Lanes::ZERO;
-    let (mut any_above, mut all_in) = (NONE, ALL);
-    for k in 0..count {
-        let z = local(k).z;
+fn integrals<L: Lane>(local: &[V3<L>], m_inv: [L; 4], lanes: L) -> Option<(L, L, L)> {
+    let zero = L::ZERO;
+    let (mut any_above, mut all_in) = (L::ZERO, L::ALL);
+    for v in local {
+        let z = v.z;
         any_above |= z.simd_gt(zero);
         all_in &= z.simd_ge(zero);
     }
@@ -167,25 +197,29 @@ fn integrals(
     if lanes.none() {
         return None;
     }
-    let (diffuse, specular) = if (all_in | not(lanes)).all() {
-        above_horizon(count, local, m_inv, lanes)
-    } else {
-        crossing_horizon(count, local, m_inv)
-    };
+    let (diffuse, specular) =
+        if (all_in | not(lanes)).all() { above_horizon(local, m_inv, lanes) } else { crossing_horizon(local, m_inv) };
     Some((lanes, diffuse, specular))
 }
 
 /// [`integrals`] for an `N`-gon known at compile time: each vertex computed once.
 #[inline(always)]
-fn integrals_n<const N: usize>(
-    local: impl Fn(usize) -> V3,
-    m_inv: [Lanes; 4],
-    lanes: Lanes,
-) -> Option<(Lanes, Lanes, Lanes)> {
-    let zero = Lanes::ZERO;
-    let vertices: [V3; N] = std::array::from_fn(&local);
-    let any_above = vertices.iter().fold(NONE, |m, v| m | v.z.simd_gt(zero));
-    let all_in = vertices.iter().fold(ALL, |m, v| m & v.z.simd_ge(zero));
+fn integrals_n<L: Lane, const N: usize>(
+    frame: &Frame<L>,
+    world: &[[f32; 3]],
+    m_inv: [L; 4],
+    lanes: L,
+) -> Option<(L, L, L)> {
+    let zero = L::ZERO;
+    let mut vertices = [V3::default(); N];
+    for (v, w) in vertices.iter_mut().zip(world) {
+        *v = frame.vertex(*w);
+    }
+    let (mut any_above, mut all_in) = (L::ZERO, L::ALL);
+    for v in &vertices {
+        any_above |= v.z.simd_gt(zero);
+        all_in &= v.z.simd_ge(zero);
+    }
     let lanes = lanes & any_above;
     if lanes.none() {
         return None;
@@ -193,32 +227,34 @@ fn integrals_n<const N: usize>(
     let (diffuse, specular) = if (all_in | not(lanes)).all() {
         above_horizon_n(vertices, m_inv, lanes)
     } else {
-        crossing_horizon(N, |k| vertices[k], m_inv)
+        crossing_horizon(&vertices, m_inv)
     };
     Some((lanes, diffuse, specular))
 }
 
-/// Both integrals of a `count`-gon (vertex `k` is `local(k)`) entirely above the horizon in
+/// Both integrals of a `count`-gon (vertex `k` is `local[k]`) entirely above the horizon in
 /// every lane that counts (`lanes`): no first clip, each vertex normalised once. The specular
 /// sum assumes the image under `M^-1` is above the plane too and is redone with the clip when
 /// it is not.
 #[inline(always)]
-fn above_horizon(count: usize, local: impl Fn(usize) -> V3, m_inv: [Lanes; 4], lanes: Lanes) -> (Lanes, Lanes) {
+fn above_horizon<L: Lane>(local: &[V3<L>], m_inv: [L; 4], lanes: L) -> (L, L) {
+    let count = local.len();
     let ltc = LtcClipSum::new(m_inv);
-    let first = local(0);
+    let first = local[0];
     let (first_unit, first_image) = (first.normalize_or_zero(), ltc.transform(first));
     let first_image_unit = first_image.normalize_or_zero();
     let (mut unit, mut image_unit) = (first_unit, first_image_unit);
-    let mut image_in = first_image.z.simd_ge(Lanes::ZERO);
-    let (mut diffuse, mut specular) = (Lanes::ZERO, Lanes::ZERO);
+    let mut image_in = first_image.z.simd_ge(L::ZERO);
+    let (mut diffuse, mut specular) = (L::ZERO, L::ZERO);
     for k in 1..=count {
-        let (next_unit, next_image_unit) = if k == count {
-            (first_unit, first_image_unit)
-        } else {
-            let v = local(k);
-            let image = ltc.transform(v);
-            image_in &= image.z.simd_ge(Lanes::ZERO);
-            (v.normalize_or_zero(), image.normalize_or_zero())
+        // Past the last vertex, the first closes the contour.
+        let (next_unit, next_image_unit) = match local.get(k) {
+            None => (first_unit, first_image_unit),
+            Some(&v) => {
+                let image = ltc.transform(v);
+                image_in &= image.z.simd_ge(L::ZERO);
+                (v.normalize_or_zero(), image.normalize_or_zero())
+            }
         };
         diffuse += edge_z(unit, next_unit);
         specular += edge_z(image_unit, next_image_unit);
@@ -227,7 +263,7 @@ fn above_horizon(count: usize, local: impl Fn(usize) -> V3, m_inv: [Lanes; 4], l
     if !(image_in | not(lanes)).all() {
         let mut ltc = ltc;
         for k in 0..count {
-            ltc.segment(local(k), local((k + 1) % count), ALL);
+            ltc.segment(local[k], local[(k + 1) % count], L::ALL);
         }
         specular = ltc.finish();
     }
@@ -238,24 +274,36 @@ fn above_horizon(count: usize, local: impl Fn(usize) -> V3, m_inv: [Lanes; 4], l
 /// unit image computed once into arrays, then the edges summed, so the compiler can keep the
 /// vertex pass and the edge pass free of each other's registers.
 #[inline(always)]
-fn above_horizon_n<const N: usize>(vertices: [V3; N], m_inv: [Lanes; 4], lanes: Lanes) -> (Lanes, Lanes) {
+fn above_horizon_n<L: Lane, const N: usize>(vertices: [V3<L>; N], m_inv: [L; 4], lanes: L) -> (L, L) {
     let ltc = LtcClipSum::new(m_inv);
-    let images: [V3; N] = std::array::from_fn(|k| ltc.transform(vertices[k]));
-    let image_in = images.iter().fold(ALL, |m, v| m & v.z.simd_ge(Lanes::ZERO));
-    let units: [V3; N] = std::array::from_fn(|k| vertices[k].normalize_or_zero());
-    let (mut diffuse, mut specular) = (Lanes::ZERO, Lanes::ZERO);
+    let mut images = [V3::default(); N];
+    for (image, v) in images.iter_mut().zip(&vertices) {
+        *image = ltc.transform(*v);
+    }
+    let mut image_in = L::ALL;
+    for v in &images {
+        image_in &= v.z.simd_ge(L::ZERO);
+    }
+    let mut units = [V3::default(); N];
+    for (unit, v) in units.iter_mut().zip(&vertices) {
+        *unit = v.normalize_or_zero();
+    }
+    let (mut diffuse, mut specular) = (L::ZERO, L::ZERO);
     for k in 0..N {
         diffuse += edge_z(units[k], units[(k + 1) % N]);
     }
     if (image_in | not(lanes)).all() {
-        let image_units: [V3; N] = std::array::from_fn(|k| images[k].normalize_or_zero());
+        let mut image_units = [V3::default(); N];
+        for (unit, v) in image_units.iter_mut().zip(&images) {
+            *unit = v.normalize_or_zero();
+        }
         for k in 0..N {
             specular += edge_z(image_units[k], image_units[(k + 1) % N]);
         }
     } else {
         let mut ltc = ltc;
         for k in 0..N {
-            ltc.transformed_segment(images[k], images[(k + 1) % N], ALL);
+            ltc.transformed_segment(images[k], images[(k + 1) % N], L::ALL);
         }
         specular = ltc.finish();
     }
@@ -265,15 +313,16 @@ fn above_horizon_n<const N: usize>(vertices: [V3; N], m_inv: [Lanes; 4], lanes: 
 /// Both integrals of a polygon that crosses the horizon in some lane: the first clip streams
 /// its segments into the diffuse sum and into the LTC's transform and second clip.
 #[inline(always)]
-fn crossing_horizon(count: usize, local: impl Fn(usize) -> V3, m_inv: [Lanes; 4]) -> (Lanes, Lanes) {
+fn crossing_horizon<L: Lane>(local: &[V3<L>], m_inv: [L; 4]) -> (L, L) {
+    let count = local.len();
     let mut diffuse = EdgeSum::default();
     let mut ltc = LtcClipSum::new(m_inv);
     let mut horizon = HorizonClip::new();
-    let first = local(0);
+    let first = local[0];
     let mut a = first;
     for k in 1..=count {
-        let b = if k == count { first } else { local(k) };
-        horizon.segment(a, b, ALL, &mut Tee(&mut diffuse, &mut ltc));
+        let b = local.get(k).copied().unwrap_or(first);
+        horizon.segment(a, b, L::ALL, &mut Tee(&mut diffuse, &mut ltc));
         a = b;
     }
     horizon.finish(&mut Tee(&mut diffuse, &mut ltc));

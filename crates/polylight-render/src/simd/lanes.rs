@@ -1,9 +1,14 @@
-//! Lanes of 3-vectors and lane masks: the structure-of-arrays unit of the SIMD kernel.
+//! Lanes of 3-vectors and lane masks: the structure-of-arrays unit of the SIMD kernel, generic
+//! over the lane type ([`Lane`]) so that one kernel source serves the portable build and the
+//! AVX2 path chosen at run time ([`super::dispatch`]).
 
-/// The kernel's lane types: four lanes where the target has 128-bit vectors only (baseline
-/// x86-64), eight with AVX. Eight lanes on SSE2 are two registers per value, and the kernel's
-/// working set (frame, `M^-1`, vertex pairs) then overflows the 16 registers: with eight
-/// lanes a sixth of the instructions were spills to the stack (callgrind).
+use std::fmt::Debug;
+use std::ops::{Add, AddAssign, BitAnd, BitAndAssign, BitOr, BitOrAssign, BitXor, Div, Mul, Neg, Sub};
+
+/// The portable build's lane types: four lanes where the target has 128-bit vectors only
+/// (baseline x86-64), eight with AVX. Eight lanes on SSE2 are two registers per value, and the
+/// kernel's working set (frame, `M^-1`, vertex pairs) then overflows the 16 registers: with
+/// eight lanes a sixth of the instructions were spills to the stack (callgrind).
 #[cfg(target_feature = "avx")]
 mod width {
     pub use wide::{f32x8 as Lanes, i32x8 as IntLanes, u32x8 as UintLanes};
@@ -30,36 +35,182 @@ mod width {
 }
 pub use width::{IntLanes, LANES, Lanes, UintLanes, to_float};
 
-/// A lane mask with every bit set (true in all lanes).
-pub const ALL: Lanes = Lanes::from_bits(UintLanes::new([u32::MAX; LANES]));
+/// The most lanes any [`Lane`] type has (arrays of lane values are this long; the first
+/// [`Lane::N`] are used).
+pub const MAX_LANES: usize = 8;
 
-/// A lane mask with no bit set.
-pub const NONE: Lanes = Lanes::ZERO;
+/// `N` f32 lanes: the operations the kernel uses, each lane-wise and IEEE (no fused
+/// multiply-add), so every lane type computes the same bits. Comparisons return masks (every
+/// bit of a lane set where true), which `&`, `|`, `^` combine and [`Lane::select`] consumes.
+pub trait Lane:
+    Copy
+    + Debug
+    + Default
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + BitAnd<Output = Self>
+    + BitOr<Output = Self>
+    + BitXor<Output = Self>
+    + AddAssign
+    + BitAndAssign
+    + BitOrAssign
+{
+    /// Lanes per value.
+    const N: usize;
+    /// 0 in every lane.
+    const ZERO: Self;
+    /// 1 in every lane.
+    const ONE: Self;
+    /// The mask true in every lane.
+    const ALL: Self;
+    /// `v` in every lane.
+    fn splat(v: f32) -> Self;
+    /// Lanes from the first [`Self::N`] values of `values`.
+    fn load(values: &[f32]) -> Self;
+    /// The lanes, in the first [`Self::N`] entries.
+    fn to_lanes(self) -> [f32; MAX_LANES];
+    /// The mask true where `f(lane)` is.
+    fn mask_from(f: impl Fn(usize) -> bool) -> Self;
+    /// `self > o`.
+    fn simd_gt(self, o: Self) -> Self;
+    /// `self >= o`.
+    fn simd_ge(self, o: Self) -> Self;
+    /// `self != o`.
+    fn simd_ne(self, o: Self) -> Self;
+    /// `if_true` where the mask `self` is set, `if_false` elsewhere (bitwise).
+    fn select(self, if_true: Self, if_false: Self) -> Self;
+    /// Bit `l` set where lane `l`'s sign bit is (for masks: where true).
+    fn to_bitmask(self) -> u32;
+    /// NaN lanes (a mask).
+    fn is_nan(self) -> Self;
+    /// Finite lanes (a mask).
+    fn is_finite(self) -> Self;
+    /// Square root.
+    fn sqrt(self) -> Self;
+    /// `self` where `o` is NaN, else `self > o ? self : o` (wide's SSE `max`).
+    fn max(self, o: Self) -> Self;
+    /// `self` where `o` is NaN, else `self < o ? self : o` (wide's SSE `min`).
+    fn min(self, o: Self) -> Self;
+    /// `|self|` (the sign bit cleared).
+    fn abs(self) -> Self;
+    /// `self`'s magnitude with `sign`'s sign bit.
+    fn copysign(self, sign: Self) -> Self;
+    /// Truncation toward zero (`x as i32 as f32`) of lanes within the `i32` range.
+    fn trunc(self) -> Self;
 
-/// The lanes where `mask` is false.
-#[inline(always)]
-#[must_use]
-pub fn not(mask: Lanes) -> Lanes {
-    mask ^ ALL
+    /// True in no lane.
+    #[inline(always)]
+    fn none(self) -> bool {
+        self.to_bitmask() == 0
+    }
+    /// True in some lane.
+    #[inline(always)]
+    fn any(self) -> bool {
+        self.to_bitmask() != 0
+    }
+    /// True in every lane.
+    #[inline(always)]
+    fn all(self) -> bool {
+        self.to_bitmask() == (1 << Self::N) - 1
+    }
+}
+
+impl Lane for wide::f32x4 {
+    const N: usize = 4;
+    const ZERO: Self = Self::ZERO;
+    const ONE: Self = Self::ONE;
+    const ALL: Self = Self::from_bits(wide::u32x4::new([u32::MAX; 4]));
+    #[inline(always)]
+    fn splat(v: f32) -> Self {
+        Self::splat(v)
+    }
+    #[inline(always)]
+    fn load(values: &[f32]) -> Self {
+        Self::new([values[0], values[1], values[2], values[3]])
+    }
+    #[inline(always)]
+    fn to_lanes(self) -> [f32; MAX_LANES] {
+        let a = self.to_array();
+        [a[0], a[1], a[2], a[3], 0.0, 0.0, 0.0, 0.0]
+    }
+    #[inline(always)]
+    fn mask_from(f: impl Fn(usize) -> bool) -> Self {
+        Self::from_bits(wide::u32x4::new(std::array::from_fn(|l| if f(l) { u32::MAX } else { 0 })))
+    }
+    #[inline(always)]
+    fn simd_gt(self, o: Self) -> Self {
+        self.simd_gt(o)
+    }
+    #[inline(always)]
+    fn simd_ge(self, o: Self) -> Self {
+        self.simd_ge(o)
+    }
+    #[inline(always)]
+    fn simd_ne(self, o: Self) -> Self {
+        self.simd_ne(o)
+    }
+    #[inline(always)]
+    fn select(self, if_true: Self, if_false: Self) -> Self {
+        self.select(if_true, if_false)
+    }
+    #[inline(always)]
+    fn to_bitmask(self) -> u32 {
+        self.to_bitmask()
+    }
+    #[inline(always)]
+    fn is_nan(self) -> Self {
+        self.is_nan()
+    }
+    #[inline(always)]
+    fn is_finite(self) -> Self {
+        self.is_finite()
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        self.sqrt()
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        self.max(o)
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        self.min(o)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        self.abs()
+    }
+    #[inline(always)]
+    fn copysign(self, sign: Self) -> Self {
+        self.copysign(sign)
+    }
+    #[inline(always)]
+    fn trunc(self) -> Self {
+        Self::from_i32x4(self.trunc_int())
+    }
 }
 
 /// One 3-vector per lane.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct V3 {
+pub struct V3<L = Lanes> {
     /// x of each lane.
-    pub x: Lanes,
+    pub x: L,
     /// y of each lane.
-    pub y: Lanes,
+    pub y: L,
     /// z of each lane.
-    pub z: Lanes,
+    pub z: L,
 }
 
-impl V3 {
+impl<L: Lane> V3<L> {
     /// The same vector in every lane.
     #[inline(always)]
     #[must_use]
     pub fn splat(v: [f32; 3]) -> Self {
-        Self { x: Lanes::splat(v[0]), y: Lanes::splat(v[1]), z: Lanes::splat(v[2]) }
+        Self { x: L::splat(v[0]), y: L::splat(v[1]), z: L::splat(v[2]) }
     }
 
     /// Lane-wise `self - other`.
@@ -72,7 +223,7 @@ impl V3 {
     /// Lane-wise dot product.
     #[inline(always)]
     #[must_use]
-    pub fn dot(self, o: Self) -> Lanes {
+    pub fn dot(self, o: Self) -> L {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
 
@@ -86,14 +237,14 @@ impl V3 {
     /// Lane-wise `self * s`.
     #[inline(always)]
     #[must_use]
-    pub fn scale(self, s: Lanes) -> Self {
+    pub fn scale(self, s: L) -> Self {
         Self { x: self.x * s, y: self.y * s, z: self.z * s }
     }
 
     /// `self` where `mask` is set, `other` elsewhere.
     #[inline(always)]
     #[must_use]
-    pub fn select(mask: Lanes, a: Self, b: Self) -> Self {
+    pub fn select(mask: L, a: Self, b: Self) -> Self {
         Self { x: mask.select(a.x, b.x), y: mask.select(a.y, b.y), z: mask.select(a.z, b.z) }
     }
 
@@ -102,7 +253,14 @@ impl V3 {
     #[inline(always)]
     #[must_use]
     pub fn normalize_or_zero(self) -> Self {
-        let len2 = self.dot(self).max(Lanes::splat(f32::MIN_POSITIVE));
-        self.scale(Lanes::ONE / len2.sqrt())
+        let len2 = self.dot(self).max(L::splat(f32::MIN_POSITIVE));
+        self.scale(L::ONE / len2.sqrt())
     }
+}
+
+/// The lanes where `mask` is false.
+#[inline(always)]
+#[must_use]
+pub fn not<L: Lane>(mask: L) -> L {
+    mask ^ L::ALL
 }

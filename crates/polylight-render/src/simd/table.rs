@@ -6,7 +6,7 @@
 //! lookup in a lane is one row pair and one lerp. The result equals `LtcTable::lookup` bit for
 //! bit (tested).
 
-use super::lanes::{LANES, Lanes, to_float};
+use super::lanes::{LANES, Lane, Lanes, MAX_LANES};
 use crate::Material;
 use polylight::LtcTable;
 use polylight::brdf::Ggx;
@@ -108,79 +108,113 @@ impl MaterialTables {
         let cos = cos_theta.to_array();
         let mut out = [[0.0f32; 8]; 6];
         for start in (0..8).step_by(LANES) {
-            let m: [u32; LANES] = std::array::from_fn(|l| material[start + l]);
-            let c: [f32; LANES] = std::array::from_fn(|l| cos[start + l]);
-            let e = self.lookup_lanes(m, Lanes::new(c));
+            let e = self.lookup_lanes(&material[start..start + LANES], Lanes::load(&cos[start..]));
             let channels = [e.m_inv[0], e.m_inv[1], e.m_inv[2], e.m_inv[3], e.norm, e.fresnel];
             for (row, lanes) in out.iter_mut().zip(channels) {
-                row[start..start + LANES].copy_from_slice(&lanes.to_array());
+                row[start..start + LANES].copy_from_slice(&lanes.to_lanes()[..LANES]);
             }
         }
         let [x, y, z, w, norm, fresnel] = out.map(f32x8::new);
         LaneEntry { m_inv: [x, y, z, w], norm, fresnel }
     }
 
-    /// The table at `cos theta` in each lane for the lane's material (indices must be valid;
-    /// lanes without a surface pass any valid index, e.g. 0). The row coordinate is
-    /// `sqrt(1 - cos theta) (N-1)/N + 0.5/N` with inputs clamped to [0, 1] and NaN as 0, as in
-    /// [`LtcTable::lookup`].
+    /// The table at `cos theta` in each lane for the lane's material (`material` has a valid
+    /// index per lane; lanes without a surface pass any valid index, e.g. 0). The row
+    /// coordinate is `sqrt(1 - cos theta) (N-1)/N + 0.5/N` with inputs clamped to [0, 1] and
+    /// NaN as 0, as in [`LtcTable::lookup`].
     #[inline(always)]
     #[must_use]
-    pub fn lookup_lanes(&self, material: [u32; LANES], cos_theta: Lanes) -> LaneEntry<Lanes> {
+    pub fn lookup_lanes<L: Lane>(&self, material: &[u32], cos_theta: L) -> LaneEntry<L> {
         let n = self.size as f32;
         let (scale, bias) = ((n - 1.0) / n, 0.5 / n);
-        let (zero, one) = (Lanes::ZERO, Lanes::ONE);
-        // max/min with the constant first map NaN to the constant, like `clamp01` in `lookup`.
-        let clamp01 = |x: Lanes| zero.max(x).min(one);
-        let clamp01_nan0 = |x: Lanes| x.is_nan().select(zero, clamp01(x));
-        let v = clamp01_nan0(one - clamp01_nan0(cos_theta)).sqrt() * Lanes::splat(scale) + Lanes::splat(bias);
-        let y = v * Lanes::splat(n) - Lanes::splat(0.5);
+        let (zero, one) = (L::ZERO, L::ONE);
+        let v = clamp01_nan0(one - clamp01_nan0(cos_theta)).sqrt() * L::splat(scale) + L::splat(bias);
+        let y = v * L::splat(n) - L::splat(0.5);
         // y >= 0 (v >= 0.5/N): floor is truncation, which SSE2 has (its `floor` is per lane).
-        let fl = to_float(y.trunc_int());
+        let fl = y.trunc();
         let fy = y - fl;
-        let last = Lanes::splat((self.size - 1) as f32);
+        let last = L::splat((self.size - 1) as f32);
         // The lower texel; the upper is the next row, whose difference the row stores (the
-        // clamp to the last row is stored as a zero difference).
-        let i0 = fl.max(zero).min(last).trunc_int().to_array();
-        if material.iter().all(|m| *m == material[0]) && i0.iter().all(|i| *i == i0[0]) {
+        // clamp to the last row is stored as a zero difference). Clamped, so exact as an index.
+        let i0 = fl.max(zero).min(last).to_lanes();
+        let mut rows = [0usize; MAX_LANES];
+        for ((row, m), i) in rows.iter_mut().zip(material).zip(i0) {
+            *row = *m as usize * self.size + i as usize;
+        }
+        let first = rows[0];
+        let mut shared = true;
+        for row in &rows[1..L::N] {
+            shared &= *row == first;
+        }
+        if shared {
             // Neighbouring pixels mostly share material and row: one row for every lane, the
             // same lerp per lane, so the same bits (callgrind: 2.5% fewer instructions for the
             // one-quad bench frame).
-            let row = &self.rows[material[0] as usize * self.size + i0[0] as usize];
+            let row = &self.rows[first];
             let (value, delta) = (row.value.map(f32x4::to_array), row.delta.map(f32x4::to_array));
-            let c = |k: usize| Lanes::splat(value[k / 4][k % 4]) + Lanes::splat(delta[k / 4][k % 4]) * fy;
-            return LaneEntry { m_inv: [c(0), c(1), c(2), c(3)], norm: c(4), fresnel: c(5) };
+            let mut c = [zero; 6];
+            for (k, c) in c.iter_mut().enumerate() {
+                *c = L::splat(value[k / 4][k % 4]) + L::splat(delta[k / 4][k % 4]) * fy;
+            }
+            return LaneEntry { m_inv: [c[0], c[1], c[2], c[3]], norm: c[4], fresnel: c[5] };
         }
-        let fy = fy.to_array();
-        // Per lane: its row lerped (four lanes at a time), then transposed to lanes.
-        let lerped: [[f32x4; 2]; LANES] = std::array::from_fn(|l| {
-            let row = &self.rows[material[l] as usize * self.size + i0[l] as usize];
-            let f = f32x4::splat(fy[l]);
-            [row.value[0] + row.delta[0] * f, row.value[1] + row.delta[1] * f]
-        });
-        let quads: [[f32x4; 6]; LANES / 4] = std::array::from_fn(|q| {
-            let h = 4 * q;
-            let m = f32x4::transpose([lerped[h][0], lerped[h + 1][0], lerped[h + 2][0], lerped[h + 3][0]]);
-            let e = f32x4::transpose([lerped[h][1], lerped[h + 1][1], lerped[h + 2][1], lerped[h + 3][1]]);
-            [m[0], m[1], m[2], m[3], e[0], e[1]]
-        });
-        let join = |k: usize| {
-            let parts = quads.map(|q| q[k].to_array());
-            Lanes::new(std::array::from_fn(|l| parts[l / 4][l % 4]))
-        };
-        LaneEntry { m_inv: [join(0), join(1), join(2), join(3)], norm: join(4), fresnel: join(5) }
+        let fy = fy.to_lanes();
+        // Per lane: its row lerped, `value + delta fy` per channel (the same f32 operations
+        // as the shared row's), then gathered into lanes.
+        let mut lerped = [[0.0f32; MAX_LANES]; 6];
+        for (l, f) in fy.iter().enumerate().take(L::N) {
+            let row = &self.rows[rows[l]];
+            let (value, delta) = (row.value.map(f32x4::to_array), row.delta.map(f32x4::to_array));
+            for (k, channel) in lerped.iter_mut().enumerate() {
+                channel[l] = value[k / 4][k % 4] + delta[k / 4][k % 4] * f;
+            }
+        }
+        let mut c = [zero; 6];
+        for (c, lerped) in c.iter_mut().zip(&lerped) {
+            *c = L::load(lerped);
+        }
+        LaneEntry { m_inv: [c[0], c[1], c[2], c[3]], norm: c[4], fresnel: c[5] }
     }
 
     /// `f0.rgb` and `diffuse.rgb` of each lane's material.
     #[inline(always)]
     #[must_use]
-    pub fn colors(&self, material: [u32; LANES]) -> [Lanes; 6] {
-        if material.iter().all(|m| *m == material[0]) {
-            let c = self.colors[material[0] as usize];
-            return std::array::from_fn(|k| Lanes::splat(c[k]));
+    pub fn colors<L: Lane>(&self, material: &[u32]) -> [L; 6] {
+        let mut shared = true;
+        for m in &material[1..L::N] {
+            shared &= *m == material[0];
         }
-        std::array::from_fn(|k| Lanes::new(material.map(|m| self.colors[m as usize][k])))
+        let mut out = [L::ZERO; 6];
+        if shared {
+            let c = self.colors[material[0] as usize];
+            for (out, c) in out.iter_mut().zip(c) {
+                *out = L::splat(c);
+            }
+            return out;
+        }
+        for (k, out) in out.iter_mut().enumerate() {
+            let mut lanes = [0.0; MAX_LANES];
+            for (lane, m) in lanes.iter_mut().zip(&material[..L::N]) {
+                *lane = self.colors[*m as usize][k];
+            }
+            *out = L::load(&lanes);
+        }
+        out
     }
+}
+
+/// `x` clamped to [0, 1]; max/min with the constant first map NaN to the constant, like
+/// `clamp01` in [`LtcTable::lookup`]. (A function, not a closure: closures may be left out of
+/// line, without the AVX2 path's target features.)
+#[inline(always)]
+fn clamp01<L: Lane>(x: L) -> L {
+    L::ZERO.max(x).min(L::ONE)
+}
+
+/// [`clamp01`] with NaN as 0.
+#[inline(always)]
+fn clamp01_nan0<L: Lane>(x: L) -> L {
+    x.is_nan().select(L::ZERO, clamp01(x))
 }
 
 fn channels(e: &polylight::TableEntry) -> [f32; 6] {

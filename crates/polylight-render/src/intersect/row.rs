@@ -1,0 +1,180 @@
+//! Primary visibility a whole image row at a time: what [`SceneGeometry::intersect`] gives for
+//! each pixel's ray, bit for bit, with the per-row work hoisted and the planes (the common
+//! analytic primitive: floors, walls) tested in branch-free loops over the row.
+//!
+//! Per object the ray origin's local image `A^-1 (o - t)` is the same for every pixel, so it
+//! is computed once; a plane then costs one division per pixel (`t = -o.y / d.y`), and its
+//! world normal (`normalize(A^-T y)`, flipped to face the ray) is computed once per object.
+
+use super::mesh_bvh::MeshBvh;
+use super::primitives::{hit_box, hit_sphere};
+use super::{Hit, Prepared, SceneGeometry, T_MIN};
+use crate::Shape;
+use crate::camera_ray::{Ray, RayRows};
+use glam::DVec3;
+
+/// No object hit (yet) at a pixel.
+const NO_OBJECT: u64 = u64::MAX;
+
+/// Reusable per-row buffers for [`SceneGeometry::intersect_row`] (one per thread).
+#[derive(Clone, Debug, Default)]
+pub struct RowScratch {
+    /// Unit ray directions, x, y, z.
+    dir: [Vec<f64>; 3],
+    /// Nearest analytic hit distance so far.
+    t: Vec<f64>,
+    /// Index into the prepared objects of that hit, or [`NO_OBJECT`] (u64: as wide as the
+    /// distances, so the plane loop's selects vectorise).
+    object: Vec<u64>,
+    /// Its local normal (boxes and spheres; a plane's is +y).
+    local_normal: [Vec<f64>; 3],
+}
+
+impl SceneGeometry {
+    /// The nearest hit of each pixel `0..width` of row `y`, in order, passed to `emit`: equal
+    /// to [`Self::intersect`] of [`crate::CameraRays::ray`] at each pixel.
+    pub fn intersect_row(
+        &self,
+        rows: &RayRows,
+        y: u32,
+        width: u32,
+        scratch: &mut RowScratch,
+        mut emit: impl FnMut(Option<Hit>),
+    ) {
+        rows.row(y, width, &mut scratch.dir);
+        let n = scratch.dir[0].len();
+        // Resized once (rows share a width), then filled: `fill` vectorises, a `resize` from
+        // empty writes element by element.
+        scratch.t.resize(n, f64::INFINITY);
+        scratch.t.fill(f64::INFINITY);
+        scratch.object.resize(n, NO_OBJECT);
+        scratch.object.fill(NO_OBJECT);
+        let origin = rows.rays().origin();
+        for (index, object) in self.objects.iter().enumerate() {
+            let index = index as u64;
+            let o = object.world_to_local.transform_point3(origin);
+            match object.shape {
+                Shape::Plane => plane_row(o, object, index, scratch),
+                Shape::Box | Shape::Sphere => solid_row(o, object, index, scratch),
+                Shape::Mesh(_) => {}
+            }
+        }
+        let [dx, dy, dz] = &scratch.dir;
+        let dirs = dx[..n].iter().zip(&dy[..n]).zip(&dz[..n]);
+        for (i, (((&x, &y), &z), (&t, &object))) in dirs.zip(scratch.t.iter().zip(&scratch.object)).enumerate() {
+            let ray = Ray { origin, dir: DVec3::new(x, y, z) };
+            let local_normal = |k: usize| scratch.local_normal[k][i];
+            emit(self.finish_hit(&ray, t, object, local_normal, self.meshes.as_ref()));
+        }
+    }
+
+    /// The hit of one pixel from its nearest analytic hit (`object` and distance `t`): the
+    /// meshes up to it, else the object's normal and position, as [`Self::intersect`] makes them.
+    #[inline(always)]
+    fn finish_hit(
+        &self,
+        ray: &Ray,
+        t: f64,
+        object: u64,
+        local_normal: impl Fn(usize) -> f64,
+        meshes: Option<&MeshBvh>,
+    ) -> Option<Hit> {
+        let t_max = if object == NO_OBJECT { f64::INFINITY } else { t };
+        if let Some((t, normal, material)) = meshes.and_then(|m| m.intersect(ray, t_max)) {
+            return Some(Hit { t, position: ray.at(t), normal, material });
+        }
+        let object = self.objects.get(object as usize)?;
+        let normal = if object.shape == Shape::Plane {
+            let normal = object.plane_normal;
+            if normal.dot(ray.dir) > 0.0 { -normal } else { normal }
+        } else {
+            let local = DVec3::new(local_normal(0), local_normal(1), local_normal(2));
+            (object.normal_to_world * local).normalize()
+        };
+        Some(Hit { t, position: ray.at(t), normal, material: object.material })
+    }
+}
+
+/// `hit_plane` of every pixel's ray (local origin `o`) against one plane, keeping the nearer
+/// hits: `DAffine3::transform_vector3` and `hit_plane`'s operations in their order.
+fn plane_row(o: DVec3, object: &Prepared, index: u64, scratch: &mut RowScratch) {
+    let m = object.world_to_local.matrix3;
+    let n = scratch.t.len();
+    let [dx, dy, dz] = &scratch.dir;
+    let (dx, dy, dz, best_t, best) = (&dx[..n], &dy[..n], &dz[..n], &mut scratch.t[..n], &mut scratch.object[..n]);
+    for i in 0..n {
+        let (x, y, z) = (dx[i], dy[i], dz[i]);
+        let lx = m.x_axis.x * x + m.y_axis.x * y + m.z_axis.x * z;
+        let ly = m.x_axis.y * x + m.y_axis.y * y + m.z_axis.y * z;
+        let lz = m.x_axis.z * x + m.y_axis.z * y + m.z_axis.z * z;
+        let t = -o.y / ly;
+        let (px, pz) = (o.x + lx * t, o.z + lz * t);
+        // A hit's t is finite and the distance without a hit is infinite, so `t < best_t` is
+        // `intersect`'s "no hit yet or nearer"; selects rather than branches, to vectorise.
+        let nearer = t > T_MIN && t.is_finite() && px.abs() <= 1.0 && pz.abs() <= 1.0 && t < best_t[i];
+        best_t[i] = if nearer { t } else { best_t[i] };
+        best[i] = if nearer { index } else { best[i] };
+    }
+}
+
+/// A box or sphere against every pixel's ray, one pixel at a time (the scalar tests).
+fn solid_row(o: DVec3, object: &Prepared, index: u64, scratch: &mut RowScratch) {
+    let n = scratch.t.len();
+    for normal in &mut scratch.local_normal {
+        normal.resize(n, 0.0);
+    }
+    for i in 0..n {
+        let dir = DVec3::new(scratch.dir[0][i], scratch.dir[1][i], scratch.dir[2][i]);
+        let d = object.world_to_local.transform_vector3(dir);
+        let hit = if object.shape == Shape::Box { hit_box(o, d) } else { hit_sphere(o, d) };
+        if let Some((t, normal)) = hit
+            && (scratch.object[i] == NO_OBJECT || t < scratch.t[i])
+        {
+            scratch.t[i] = t;
+            scratch.object[i] = index;
+            for (k, c) in normal.to_array().into_iter().enumerate() {
+                scratch.local_normal[k][i] = c;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{CameraRays, Scene};
+
+    /// Every pixel of every shipped scene (planes, boxes, spheres, meshes), and of a plane
+    /// seen from below: the row path gives exactly `intersect`'s hits.
+    #[test]
+    fn rows_equal_per_pixel_intersections() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+        let mut scenes: Vec<Scene> = ["default", "mesh", "shapes", "grazing", "many"]
+            .iter()
+            .map(|name| Scene::load(dir.join(format!("{name}.toml"))).expect("shipped scene"))
+            .collect();
+        let mut below = Scene::default_scene();
+        below.camera.position.y = -2.0;
+        scenes.push(below);
+        let (w, h) = (61, 37);
+        let (mut hits, mut total) = (0, 0);
+        for scene in &scenes {
+            let geometry = SceneGeometry::new(scene);
+            let rays = CameraRays::new(&scene.camera, w, h);
+            let rows = RayRows::new(rays);
+            let mut scratch = RowScratch::default();
+            for y in 0..h {
+                let mut row = Vec::new();
+                geometry.intersect_row(&rows, y, w, &mut scratch, |hit| row.push(hit));
+                assert_eq!(row.len(), w as usize);
+                for (x, got) in row.into_iter().enumerate() {
+                    let want = geometry.intersect(&rays.ray(x as u32, y));
+                    assert_eq!(got, want, "pixel ({x}, {y})");
+                    hits += usize::from(want.is_some());
+                    total += 1;
+                }
+            }
+        }
+        assert!(hits > total / 2 && hits < total, "{hits} hits of {total}");
+    }
+}
