@@ -2,6 +2,7 @@
 
 use anyhow::{Context, Result};
 use polylight_render::Scene;
+use polylight_viewer::session::LtcBackend;
 use polylight_viewer::{ViewerOptions, script};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -29,6 +30,18 @@ pub struct ViewArgs {
     /// Where "Screenshot" (P) writes.
     #[arg(long, default_value = "polylight_view.png")]
     screenshot_to: PathBuf,
+    /// What shades the LTC view: `auto` is the CPU kernel on a software adapter (lavapipe),
+    /// the GPU otherwise; the panel switches it too.
+    #[arg(long, value_enum, default_value_t = Shading::Auto)]
+    shading: Shading,
+}
+
+/// `--shading`.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Shading {
+    Auto,
+    Gpu,
+    Cpu,
 }
 
 pub fn run(args: &ViewArgs) -> Result<ExitCode> {
@@ -48,6 +61,11 @@ pub fn run(args: &ViewArgs) -> Result<ExitCode> {
         None => PathBuf::from("default_edited.toml"),
     });
     options.screenshot_path = args.screenshot_to.clone();
+    options.backend = match args.shading {
+        Shading::Auto => None,
+        Shading::Gpu => Some(LtcBackend::Gpu),
+        Shading::Cpu => Some(LtcBackend::Cpu),
+    };
     // Texture paths in the scene are relative to its folder: saving elsewhere rewrites them.
     options.scene_dir = args.scene.as_ref().map(|p| p.parent().unwrap_or(std::path::Path::new(".")).to_path_buf());
     polylight_viewer::run(options)?;

@@ -3,7 +3,11 @@
 //! - `shade_1080p/*`: the SIMD shading pass alone over a stored 1920x1080 G-buffer of a floor
 //!   that fills the frame (camera 4 m up looking down at 45 degrees, roughness 0.25), with 1,
 //!   4, 16 and 64 quad lights, one hexagon and one 16-gon (all above the floor, facing down),
-//!   and one quad that crosses the floor (the clipping path in every pixel). Rows in parallel.
+//!   one quad that crosses the floor (the clipping path in every pixel), and one quad facing
+//!   away (`quad_facing_away`: the per-pixel set-up and memory traffic, no integral). Rows in
+//!   parallel.
+//! - `shade_1080p_path/{portable,avx2}`: `shade_1080p/quads_1` on each kernel path this CPU
+//!   has (`KernelPath`), for their ratio.
 //! - `visibility_1080p/default`: primary visibility alone (the G-buffer of the default scene).
 //! - `render_cpu_1080p/default`: the whole `render_cpu` of the default scene (4 lights).
 //! - `render_270p/{simd,scalar}`: `render_cpu` and the scalar f64 `render_cpu_scalar` of the
@@ -20,7 +24,7 @@ use polylight::LtcTable;
 use polylight_render::camera_ray::{CameraRays, RayRows};
 use polylight_render::cpu::{render_cpu_scalar, visibility_row};
 use polylight_render::intersect::RowScratch;
-use polylight_render::simd::{GBuffer, KernelLight, MaterialTables, shade_gbuffer};
+use polylight_render::simd::{GBuffer, KernelLight, KernelPath, MaterialTables, shade_gbuffer, shade_gbuffer_on};
 use polylight_render::{Scene, SceneGeometry, render_cpu};
 use rayon::prelude::*;
 use std::fmt::Write;
@@ -130,6 +134,7 @@ fn bench(c: &mut Criterion) {
         .map(|&n| (format!("quads_{n}"), quads(n)))
         .chain([("hexagon".into(), polygon_light(6)), ("16gon".into(), polygon_light(16))])
         .chain([("quad_crossing".into(), CROSSING.to_owned())])
+        .chain([("quad_facing_away".into(), quads(1).replace("rotation_deg = [90,", "rotation_deg = [-90,"))])
         .collect();
     let base = floor_scene("");
     let rows = gbuffer_rows(&base);
@@ -138,6 +143,23 @@ fn bench(c: &mut Criterion) {
         let tables = MaterialTables::new(LtcTable::ggx(), &scene.materials);
         let lights: Vec<_> = scene.lights.iter().map(|l| KernelLight::new(l, scene.camera.position)).collect();
         group.bench_function(name.as_str(), |b| b.iter(|| black_box(shade_rows(&rows, &tables, &lights, &mut out))));
+    }
+    group.finish();
+
+    let mut group = c.benchmark_group("shade_1080p_path");
+    group.sample_size(10);
+    let scene = floor_scene(&quads(1));
+    let tables = MaterialTables::new(LtcTable::ggx(), &scene.materials);
+    let lights: Vec<_> = scene.lights.iter().map(|l| KernelLight::new(l, scene.camera.position)).collect();
+    for (name, path) in [("portable", KernelPath::Portable), ("avx2", KernelPath::Avx2)] {
+        if !path.available() {
+            eprintln!("{name}: not on this CPU");
+            continue;
+        }
+        let shade = |(g, row): (&GBuffer, &mut [[f32; 3]])| shade_gbuffer_on(path, g, &tables, &lights, row);
+        group.bench_function(name, |b| {
+            b.iter(|| black_box(rows.par_iter().zip(out.par_chunks_mut(W as usize)).map(shade).sum::<usize>()))
+        });
     }
     group.finish();
 

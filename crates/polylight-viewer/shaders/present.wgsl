@@ -1,10 +1,18 @@
 // polylight view: the view's final colour, one full-screen triangle.
 // Mode 0 shows the LTC radiance, 1 the Monte Carlo reference, 2 their difference
 // mean_c |ltc - ref| / max(|ref|, eps) through viridis (polylight compare's heat map).
+// The mode and the OETF are pipeline constants, not uniforms: a software rasteriser (llvmpipe)
+// runs every branch of a shader, so each pipeline holds only its own (1280x720 LTC on
+// llvmpipe: the pass took about 12 ms with all branches).
 // Radiance goes through the PNG pipeline of polylight_render::image_out: exposure, Narkowicz's
 // ACES fit clamped to [0, 1], then the sRGB OETF (skipped when the target is an sRGB format,
 // whose store applies it).
 
+// The mode (0, 1, 2 as above) and whether to apply the sRGB OETF (false for sRGB targets).
+override MODE: u32 = 0u;
+override APPLY_OETF: bool = true;
+
+// `mode` and `apply_oetf` repeat the constants (the host's layout); the shader reads the constants.
 struct Params {
     mode: u32,
     apply_oetf: u32,
@@ -64,21 +72,26 @@ fn viridis(t: f32) -> vec3<f32> {
 fn fs_present(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let size = vec2<i32>(textureDimensions(ltc_radiance));
     let p = clamp(vec2<i32>(position.xy), vec2<i32>(0), size - 1);
-    let a = textureLoad(ltc_radiance, p, 0).rgb;
-    let b = textureLoad(reference_radiance, p, 0).rgb;
     var encoded: vec3<f32>;
-    if params.mode == 2u {
+    if MODE == 2u {
+        let a = textureLoad(ltc_radiance, p, 0).rgb;
+        let b = textureLoad(reference_radiance, p, 0).rgb;
         let rel = abs(a - b) / max(abs(b), vec3<f32>(params.eps));
         encoded = viridis((rel.x + rel.y + rel.z) / 3.0 / params.heat_max);
     } else {
-        let x = select(a, b, params.mode == 1u);
+        var x: vec3<f32>;
+        if MODE == 1u {
+            x = textureLoad(reference_radiance, p, 0).rgb;
+        } else {
+            x = textureLoad(ltc_radiance, p, 0).rgb;
+        }
         let mapped = aces_fitted(x * params.exposure);
-        if params.apply_oetf == 0u {
+        if !APPLY_OETF {
             return vec4<f32>(mapped, 1.0);
         }
         encoded = srgb_oetf(mapped);
     }
-    if params.apply_oetf == 0u {
+    if !APPLY_OETF {
         return vec4<f32>(srgb_eotf(encoded), 1.0);
     }
     return vec4<f32>(encoded, 1.0);

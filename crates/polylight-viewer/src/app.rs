@@ -13,7 +13,7 @@ use crate::present::{PresentParams, Presenter};
 use crate::reference_worker::ReferenceWorker;
 use crate::scene_toml;
 use crate::script::Step;
-use crate::session::{Action, Clipping, Mode, Session};
+use crate::session::{Action, Clipping, LtcBackend, Mode, Session};
 use polylight_gpu::{GpuFrame, GpuRenderer};
 use polylight_render::HdrImage;
 use std::collections::VecDeque;
@@ -170,9 +170,21 @@ impl App {
         surface.configure(&device, &config);
         let gpu = GpuRenderer::from_device(&adapter, device.clone(), queue.clone())
             .map_err(|e| ViewerError::NoAdapter(e.to_string()))?;
-        self.stats.adapter =
-            format!("{} ({:?}), LTC on the same device", adapter.get_info().name, adapter.get_info().backend);
+        let info = adapter.get_info();
+        self.stats.adapter = format!("{} ({:?})", info.name, info.backend);
+        // A software adapter runs our CPU kernel's work several times slower than the kernel
+        // itself (1280x720 default scene: lavapipe about 220 ms, `render_cpu` about 30 ms).
+        let software = info.device_type == wgpu::DeviceType::Cpu;
+        self.session.backend = self.options.backend.unwrap_or(if software { LtcBackend::Cpu } else { LtcBackend::Gpu });
         let egui_ctx = egui::Context::default();
+        if software {
+            // Soft window shadows are large blended meshes: about 4 ms of a 1280x720 frame on
+            // lavapipe.
+            egui_ctx.all_styles_mut(|s| {
+                s.visuals.window_shadow = egui::epaint::Shadow::NONE;
+                s.visuals.popup_shadow = egui::epaint::Shadow::NONE;
+            });
+        }
         let max_side = device.limits().max_texture_dimension_2d as usize;
         let egui_state = egui_winit::State::new(
             egui_ctx.clone(),
@@ -300,6 +312,17 @@ impl App {
         }
         let start = Instant::now();
         let scene = self.session.scene_for_render();
+        if self.session.backend == LtcBackend::Cpu && self.session.clipping == Clipping::Exact {
+            let gfx = self.gfx.as_mut().ok_or_else(|| ViewerError::Start("no window".into()))?;
+            let render = polylight_render::render_cpu(&scene, w, h);
+            gfx.presenter.upload_ltc(&gfx.device, &gfx.queue, &render.image);
+            // The presenter shows its own texture now; a later GPU frame is prepared afresh.
+            self.ltc_frame = None;
+            self.ltc_image = Some((self.session.revision, render.image));
+            self.stats.ltc_on = "the CPU";
+            return Ok(Some(self.ltc_done(key, start)));
+        }
+        self.stats.ltc_on = "the GPU";
         let gpu = self.gpu.as_ref().ok_or_else(|| ViewerError::Start("no renderer".into()))?;
         let gfx = self.gfx.as_mut().ok_or_else(|| ViewerError::Start("no window".into()))?;
         let err = |e: polylight_gpu::GpuError| ViewerError::Start(e.to_string());
@@ -319,11 +342,17 @@ impl App {
             Clipping::Sphere => polylight::Horizon::SphereApproximation,
         });
         frame.draw().map_err(err)?;
-        if self.ltc_key.is_some_and(|k| (k.1, k.2) != (w, h)) {
+        Ok(Some(self.ltc_done(key, start)))
+    }
+
+    /// Records that the LTC texture holds `key` (stopping a reference of another size); the
+    /// time since `start`.
+    fn ltc_done(&mut self, key: LtcKey, start: Instant) -> Duration {
+        if self.ltc_key.is_some_and(|k| (k.1, k.2) != (key.1, key.2)) {
             self.worker.stop();
         }
         self.ltc_key = Some(key);
-        Ok(Some(start.elapsed()))
+        start.elapsed()
     }
 
     /// The LTC image of the current revision, read back once (for the difference statistics).
@@ -530,11 +559,12 @@ impl App {
             if b.left == 0 {
                 let n = f64::from(b.frames);
                 println!(
-                    "polylight view: bench {} frames at {w}x{h}: {:.2} ms/frame ({:.1} fps), LTC render {:.2} ms/frame, adapter {}",
+                    "polylight view: bench {} frames at {w}x{h}: {:.2} ms/frame ({:.1} fps), LTC render {:.2} ms/frame on {}, adapter {}",
                     b.frames,
                     b.total.as_secs_f64() * 1000.0 / n,
                     n / b.total.as_secs_f64(),
                     b.ltc.as_secs_f64() * 1000.0 / n,
+                    self.stats.ltc_on,
                     self.stats.adapter
                 );
                 self.bench = None;

@@ -63,6 +63,9 @@ pub struct ViewerOptions {
     pub scene_dir: Option<PathBuf>,
     /// Default path of "Screenshot".
     pub screenshot_path: PathBuf,
+    /// Which processor shades the LTC view at start; `None` picks the CPU kernel when the
+    /// window's adapter is a software one (lavapipe, WARP), the GPU otherwise.
+    pub backend: Option<session::LtcBackend>,
 }
 
 impl ViewerOptions {
@@ -77,6 +80,7 @@ impl ViewerOptions {
             save_path: PathBuf::from("scene_edited.toml"),
             scene_dir: None,
             screenshot_path: PathBuf::from("polylight_view.png"),
+            backend: None,
         }
     }
 }

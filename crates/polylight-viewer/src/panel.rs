@@ -2,7 +2,7 @@
 //! reads the [`Session`] and returns [`Action`]s (and file requests) for the app to apply.
 
 use crate::light_edit::{centroid, plane_coordinates};
-use crate::session::{Action, Clipping, Mode, Selection, Session};
+use crate::session::{Action, Clipping, LtcBackend, Mode, Selection, Session};
 use crate::shape_edit;
 use glam::DVec3;
 use polylight::shape::Shape;
@@ -17,6 +17,8 @@ pub struct Stats {
     pub ltc_ms: f64,
     /// The GPU adapter's name and backend.
     pub adapter: String,
+    /// What shaded the last LTC frame.
+    pub ltc_on: &'static str,
     /// Samples per pixel of the reference shown (0: none yet).
     pub reference_samples: u32,
     /// Mean relative error LTC vs reference (the difference mode's mean), if known.
@@ -96,7 +98,10 @@ fn overlay(ctx: &egui::Context, session: &Session, stats: &Stats) {
                 let fps = if stats.frame_ms > 0.0 { 1000.0 / stats.frame_ms } else { 0.0 };
                 ui.colored_label(
                     egui::Color32::WHITE,
-                    format!("{:.1} ms/frame ({fps:.0} fps), LTC {:.1} ms", stats.frame_ms, stats.ltc_ms),
+                    format!(
+                        "{:.1} ms/frame ({fps:.0} fps), LTC {:.1} ms on {}",
+                        stats.frame_ms, stats.ltc_ms, stats.ltc_on
+                    ),
                 );
                 ui.colored_label(egui::Color32::WHITE, &stats.adapter);
                 let mut line = format!("mode: {}", session.mode.name());
@@ -191,6 +196,14 @@ fn view_section(ui: &mut egui::Ui, session: &Session, state: &mut PanelState, ac
         for (clipping, label) in [(Clipping::Exact, "exact"), (Clipping::Sphere, "sphere approx.")] {
             if ui.selectable_label(session.clipping == clipping, label).clicked() {
                 actions.push(Action::SetClipping(clipping));
+            }
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label("LTC shaded on:");
+        for backend in [LtcBackend::Gpu, LtcBackend::Cpu] {
+            if ui.selectable_label(session.backend == backend, backend.name()).clicked() {
+                actions.push(Action::SetBackend(backend));
             }
         }
     });

@@ -33,7 +33,8 @@ pub struct Presenter {
     layout: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
     module: wgpu::ShaderModule,
-    pipelines: HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>,
+    /// One pipeline per target format and mode (the shader's constants).
+    pipelines: HashMap<(wgpu::TextureFormat, u32), wgpu::RenderPipeline>,
     params: wgpu::Buffer,
     textures: Option<Textures>,
 }
@@ -180,8 +181,9 @@ impl Presenter {
         }
     }
 
-    fn pipeline(&mut self, device: &wgpu::Device, format: wgpu::TextureFormat) -> &wgpu::RenderPipeline {
-        self.pipelines.entry(format).or_insert_with(|| {
+    fn pipeline(&mut self, device: &wgpu::Device, format: wgpu::TextureFormat, mode: u32) -> &wgpu::RenderPipeline {
+        self.pipelines.entry((format, mode)).or_insert_with(|| {
+            let constants = [("MODE", f64::from(mode)), ("APPLY_OETF", if format.is_srgb() { 0.0 } else { 1.0 })];
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some("present"),
                 layout: Some(&self.pipeline_layout),
@@ -197,7 +199,10 @@ impl Presenter {
                 fragment: Some(wgpu::FragmentState {
                     module: &self.module,
                     entry_point: Some("fs_present"),
-                    compilation_options: Default::default(),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &constants,
+                        ..Default::default()
+                    },
                     targets: &[Some(format.into())],
                 }),
                 multiview_mask: None,
@@ -219,7 +224,7 @@ impl Presenter {
     ) {
         let params = PresentParams { apply_oetf: u32::from(!format.is_srgb()), ..params };
         queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
-        self.pipeline(device, format);
+        self.pipeline(device, format, params.mode);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("present"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -234,7 +239,7 @@ impl Presenter {
             multiview_mask: None,
         });
         if let Some(t) = &self.textures {
-            pass.set_pipeline(&self.pipelines[&format]);
+            pass.set_pipeline(&self.pipelines[&(format, params.mode)]);
             pass.set_bind_group(0, &t.group, &[]);
             pass.draw(0..3, 0..1);
         }

@@ -14,7 +14,7 @@
 //! move-light 0.5 0 0 | rotate-light 0 1 0 30 | scale-light 1.2 | light-sides 5
 //! light-vertex 0 0.2 0.9 | light-color 1 0.5 0.2 | light-intensity 8 | two-sided true
 //! roughness 0.3 | metallic 1 | base-color 0.9 0.9 0.9 | exposure -1
-//! mode ltc|reference|difference | clipping exact|sphere
+//! mode ltc|reference|difference | clipping exact|sphere | shading gpu|cpu
 //! wait-samples 16              # until the reference holds 16 samples per pixel
 //! screenshot out.png | save-scene edited.toml
 //! bench 60                     # re-render LTC for 60 frames, print the frame time
@@ -22,7 +22,7 @@
 //! ```
 
 use crate::controls::{Button, Modifiers};
-use crate::session::{Action, Clipping, Mode, Selection};
+use crate::session::{Action, Clipping, LtcBackend, Mode, Selection};
 use glam::DVec3;
 use std::path::PathBuf;
 
@@ -231,6 +231,11 @@ fn parse_line(line: &str, steps: &mut Vec<Step>) -> Result<(), String> {
             Some("exact") => Clipping::Exact,
             Some("sphere") => Clipping::Sphere,
             other => return Err(format!("`clipping` needs exact or sphere, got {other:?}")),
+        })),
+        "shading" => act(Action::SetBackend(match args.first().copied() {
+            Some("gpu") => LtcBackend::Gpu,
+            Some("cpu") => LtcBackend::Cpu,
+            other => return Err(format!("`shading` needs gpu or cpu, got {other:?}")),
         })),
         other => return Err(format!("unknown command `{other}`")),
     };

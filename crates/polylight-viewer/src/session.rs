@@ -43,6 +43,30 @@ pub enum Clipping {
     Sphere,
 }
 
+/// Which processor shades the LTC view.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum LtcBackend {
+    /// The wgpu renderer on the window's adapter (`polylight_gpu`); the image stays on the
+    /// device.
+    #[default]
+    Gpu,
+    /// The CPU renderer's SIMD kernel (`polylight_render::render_cpu`), uploaded as a texture:
+    /// several times faster than a software adapter such as lavapipe. Exact clipping only: in
+    /// sphere-approximation mode the GPU renderer draws.
+    Cpu,
+}
+
+impl LtcBackend {
+    /// The name scripts, the panel and `--shading` use.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Gpu => "gpu",
+            Self::Cpu => "cpu",
+        }
+    }
+}
+
 /// Something selected for editing.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Selection {
@@ -103,6 +127,8 @@ pub enum Action {
     SetMode(Mode),
     /// The clipping mode.
     SetClipping(Clipping),
+    /// Which processor shades the LTC view.
+    SetBackend(LtcBackend),
 }
 
 /// Why an action was refused (the session is unchanged).
@@ -142,6 +168,8 @@ pub struct Session {
     pub mode: Mode,
     /// Horizon clipping mode.
     pub clipping: Clipping,
+    /// Which processor shades the LTC view.
+    pub backend: LtcBackend,
     /// Bumped by every change to what is rendered (camera, scene, exposure excluded), so the
     /// renderers know when to start over.
     pub revision: u64,
@@ -160,6 +188,7 @@ impl Session {
             selection: None,
             mode: Mode::Ltc,
             clipping: Clipping::Exact,
+            backend: LtcBackend::Gpu,
             revision: 0,
             view_height: 720.0,
         }
@@ -352,6 +381,8 @@ impl Session {
             }
             // A new revision: the LTC image is re-rendered with the other horizon treatment.
             Action::SetClipping(c) => self.clipping = *c,
+            // Likewise, by the other renderer.
+            Action::SetBackend(b) => self.backend = *b,
         }
         self.revision += 1;
         Ok(())

@@ -6,7 +6,7 @@ use polylight_render::Scene;
 use polylight_viewer::light_edit::{centroid, plane_coordinates};
 use polylight_viewer::picking::pick_light;
 use polylight_viewer::script::{Step, parse};
-use polylight_viewer::session::{Action, Clipping, Selection, Session};
+use polylight_viewer::session::{Action, Clipping, LtcBackend, Selection, Session};
 
 /// Area of a planar polygon: half the length of the Newell vector sum (Newell's method).
 fn area(v: &[DVec3]) -> f64 {
@@ -84,6 +84,8 @@ fn invalid_edits_are_refused_and_change_nothing() {
     let revision = s.revision;
     s.apply(&Action::SetClipping(Clipping::Sphere)).unwrap();
     assert_eq!((s.clipping, s.revision), (Clipping::Sphere, revision + 1), "a clipping change re-renders");
+    s.apply(&Action::SetBackend(LtcBackend::Cpu)).unwrap();
+    assert_eq!((s.backend, s.revision), (LtcBackend::Cpu, revision + 2), "a backend change re-renders");
     assert!(s.apply(&Action::Select(Some(Selection::Light(99)))).is_err());
     s.apply(&Action::Select(Some(Selection::Object(0)))).unwrap();
     assert!(s.apply(&Action::Roughness(1.5)).is_err());
@@ -125,7 +127,9 @@ fn scripts_parse_and_errors_name_the_line() {
     // drag = move, down, 8 moves, up
     assert!(matches!(steps[2], Step::MouseDown(_, m) if m.ctrl));
     assert_eq!(steps.len(), 1 + 11 + 3);
-    for (text, line) in [("frames 1\norbit 1\n", 2), ("\n\nfly 3\n", 3), ("move-light 1 nan 0", 1)] {
+    assert_eq!(parse("shading cpu\n", "s").unwrap(), [Step::Act(Action::SetBackend(LtcBackend::Cpu))]);
+    for (text, line) in [("frames 1\norbit 1\n", 2), ("\n\nfly 3\n", 3), ("move-light 1 nan 0", 1), ("shading fpga", 1)]
+    {
         let e = parse(text, "bad.txt").unwrap_err();
         assert_eq!(e.line, line, "{e}");
         assert!(e.to_string().starts_with(&format!("bad.txt:{line}: ")), "{e}");

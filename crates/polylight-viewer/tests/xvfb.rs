@@ -1,6 +1,7 @@
 //! The viewer under Xvfb on whatever adapter wgpu finds (lavapipe on CI): a script drives a
-//! click, drags and panel edits, takes a screenshot with the viewer's own command and saves
-//! the scene; the screenshot must match `polylight_gpu`'s headless render of the saved scene,
+//! click, drags and panel edits, takes a screenshot with the viewer's own command, switches the
+//! LTC shading to the CPU, takes a second one and saves the scene. The first screenshot must
+//! match `polylight_gpu`'s headless render of the saved scene, the second `render_cpu`'s, both
 //! tonemapped by `polylight_render::image_out`, to one 8-bit step.
 //!
 //! Skips (with a message) without Xvfb or an adapter; with `POLYLIGHT_REQUIRE_GPU=1` those
@@ -9,9 +10,10 @@
 use glam::DVec3;
 use polylight_gpu::GpuRenderer;
 use polylight_render::image_out::tonemap_to_srgb8;
-use polylight_render::{Scene, ShapeLight};
+use polylight_render::{Scene, ShapeLight, render_cpu};
 use polylight_viewer::light_edit::centroid;
 use polylight_viewer::orbit::OrbitCamera;
+use polylight_viewer::session::LtcBackend;
 use polylight_viewer::{ViewerOptions, script};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitCode, Stdio};
@@ -59,6 +61,8 @@ fn child(script_path: &Path) -> ExitCode {
     let text = std::fs::read_to_string(script_path).expect("the parent wrote the script");
     let mut options = ViewerOptions::new(test_scene());
     options.size = SIZE;
+    // The GPU first whatever the adapter (`None` would pick the CPU on lavapipe).
+    options.backend = Some(LtcBackend::Gpu);
     options.script = Some(script::parse(&text, "test script").expect("the test script parses"));
     options.quit_after_script = true;
     match polylight_viewer::run(options) {
@@ -123,6 +127,7 @@ fn parent() -> Result<(), Outcome> {
     let (_xvfb, display) = start_xvfb()?;
     let dir = tempfile::tempdir().map_err(|e| fail(e.to_string()))?;
     let (shot, saved) = (dir.path().join("shot.png"), dir.path().join("edited.toml"));
+    let shot_cpu = dir.path().join("shot_cpu.png");
     // Light 0's centroid on screen in the initial view: the click must select it (checked
     // below through the intensity the script then sets).
     let default = test_scene();
@@ -137,8 +142,10 @@ fn parent() -> Result<(), Outcome> {
         "frames 2\nclick {cx} {cy}\nlight-intensity 7\ndrag left 300 200 340 190 ctrl\n\
          drag left 200 250 260 240\nscroll 1\nselect-light 2\nlight-sides 5\nselect-object 1\nroughness 0.6\n\
          select-shape-light 0\nmove-light 0.5 -0.2 0.1\nlight-radius 0.15\nframes 1\n\
-         mode reference\nframes 2\nmode ltc\nframes 1\nscreenshot {}\nsave-scene {}\nquit\n",
+         mode reference\nframes 2\nmode ltc\nframes 1\nscreenshot {}\nshading cpu\nframes 1\nscreenshot {}\n\
+         save-scene {}\nquit\n",
         shot.display(),
+        shot_cpu.display(),
         saved.display()
     );
     let script_path = dir.path().join("script.txt");
@@ -172,7 +179,7 @@ fn parent() -> Result<(), Outcome> {
     if !status.success() {
         return Err(fail(format!("the viewer exited with {status}")));
     }
-    check(&gpu, &shot, &saved, &default)
+    check(&gpu, (&shot, &shot_cpu), &saved, &default)
 }
 
 fn load_png(path: &PathBuf) -> Result<(u32, u32, Vec<u8>), Outcome> {
@@ -180,7 +187,18 @@ fn load_png(path: &PathBuf) -> Result<(u32, u32, Vec<u8>), Outcome> {
     Ok((img.width(), img.height(), img.into_raw()))
 }
 
-fn check(gpu: &GpuRenderer, shot: &PathBuf, saved: &Path, default: &Scene) -> Result<(), Outcome> {
+/// The largest difference of two 8-bit images, and how many channels differ by more than one step.
+fn steps(got: &[u8], want: &[u8]) -> (u8, usize) {
+    let max = got.iter().zip(want).map(|(a, b)| a.abs_diff(*b)).max().unwrap_or(0);
+    (max, got.iter().zip(want).filter(|(a, b)| a.abs_diff(**b) > 1).count())
+}
+
+fn check(
+    gpu: &GpuRenderer,
+    (shot, shot_cpu): (&PathBuf, &PathBuf),
+    saved: &Path,
+    default: &Scene,
+) -> Result<(), Outcome> {
     let edited = Scene::load(saved).map_err(|e| fail(e.to_string()))?;
     // The inputs took effect: the click selected light 0, the ctrl drag moved it, the orbit
     // and zoom moved the camera, the panel actions changed light 2 and a material.
@@ -213,13 +231,26 @@ fn check(gpu: &GpuRenderer, shot: &PathBuf, saved: &Path, default: &Scene) -> Re
     let want = tonemap_to_srgb8(&render, edited.camera.exposure_ev);
     // One step: both quantise the same f32 radiance; the shader's f32 tonemap and the CPU's
     // f64 one differ by far less than 1/255, so only values on a rounding boundary can differ.
-    let max = got.iter().zip(&want).map(|(a, b)| a.abs_diff(*b)).max().unwrap_or(0);
+    let (max, bad) = steps(&got, &want);
     if max > 1 {
-        let bad = got.iter().zip(&want).filter(|(a, b)| a.abs_diff(**b) > 1).count();
         return Err(fail(format!(
             "screenshot differs from the headless render by up to {max} steps ({bad} channels > 1)"
         )));
     }
+    // The CPU-shaded view: the same present pass over `render_cpu`'s radiance.
+    let (cw, ch, got_cpu) = load_png(shot_cpu)?;
+    let want_cpu = tonemap_to_srgb8(&render_cpu(&edited, cw, ch).image, edited.camera.exposure_ev);
+    let (max, bad) = steps(&got_cpu, &want_cpu);
+    if (cw, ch) != SIZE || max > 1 {
+        return Err(fail(format!(
+            "the CPU-shaded screenshot ({cw}x{ch}) differs from render_cpu by up to {max} steps ({bad} channels > 1)"
+        )));
+    }
+    // Where the two renderers' bytes differ, so must the two screenshots (not a stale frame).
+    if want_cpu != want && got_cpu == got {
+        return Err(fail("the CPU-shaded screenshot is the GPU one: the switch did not re-render"));
+    }
+    eprintln!("GPU vs CPU headless bytes: {:?} (max step, channels > 1)", steps(&want, &want_cpu));
     // And it is not the unedited view.
     let before = tonemap_to_srgb8(&gpu.render(default, w, h).map_err(|e| fail(e.to_string()))?, 0.0);
     let changed = got.iter().zip(&before).filter(|(a, b)| a.abs_diff(**b) > 8).count();

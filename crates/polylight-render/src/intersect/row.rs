@@ -28,6 +28,9 @@ pub struct RowScratch {
     object: Vec<u64>,
     /// Its local normal (boxes and spheres; a plane's is +y).
     local_normal: [Vec<f64>; 3],
+    /// The discriminant of the pixel's ray against the current object's bounding sphere
+    /// (negative: the ray misses it; f64, so that the loop computing it vectorises).
+    bound_disc: Vec<f64>,
 }
 
 impl SceneGeometry {
@@ -117,14 +120,37 @@ fn plane_row(o: DVec3, object: &Prepared, index: u64, scratch: &mut RowScratch) 
     }
 }
 
-/// A box or sphere against every pixel's ray, one pixel at a time (the scalar tests).
+/// A box or sphere against every pixel's ray: first, in one branch-free loop over the row,
+/// which rays meet the object's bounding sphere; then the scalar test of those alone. Most of a
+/// row's rays miss a small object (the default scene at 1280x720: the boxes and spheres took a
+/// quarter of the frame's time, tested at every pixel).
 fn solid_row(o: DVec3, object: &Prepared, index: u64, scratch: &mut RowScratch) {
     let n = scratch.t.len();
     for normal in &mut scratch.local_normal {
         normal.resize(n, 0.0);
     }
+    // The local cube [-1, 1]^3 lies in the sphere of radius sqrt(3), the unit sphere in itself.
+    // The margin (1e-4 of r^2) dwarfs the rounding of the discriminant, so no ray that hits is
+    // dropped (the row test compares every pixel with `intersect`).
+    let r2 = if object.shape == Shape::Box { 3.0 } else { 1.0 } * (1.0 + 1e-4);
+    let c = o.dot(o) - r2;
+    let m = object.world_to_local.matrix3;
+    let [dx, dy, dz] = &scratch.dir;
+    let (dx, dy, dz) = (&dx[..n], &dy[..n], &dz[..n]);
+    scratch.bound_disc.resize(n, 0.0);
+    for (((disc, &x), &y), &z) in scratch.bound_disc.iter_mut().zip(dx).zip(dy).zip(dz) {
+        let lx = m.x_axis.x * x + m.y_axis.x * y + m.z_axis.x * z;
+        let ly = m.x_axis.y * x + m.y_axis.y * y + m.z_axis.y * z;
+        let lz = m.x_axis.z * x + m.y_axis.z * y + m.z_axis.z * z;
+        let b = o.x * lx + o.y * ly + o.z * lz;
+        *disc = b * b - (lx * lx + ly * ly + lz * lz) * c;
+    }
     for i in 0..n {
-        let dir = DVec3::new(scratch.dir[0][i], scratch.dir[1][i], scratch.dir[2][i]);
+        // Not `>= 0`: a NaN ray goes on to the exact test, which rejects it.
+        if scratch.bound_disc[i] < 0.0 {
+            continue;
+        }
+        let dir = DVec3::new(dx[i], dy[i], dz[i]);
         let d = object.world_to_local.transform_vector3(dir);
         let hit = if object.shape == Shape::Box { hit_box(o, d) } else { hit_sphere(o, d) };
         if let Some((t, normal)) = hit
