@@ -1,0 +1,48 @@
+//! `shaders/present.wgsl` through naga as wgpu compiles it: parsed, validated, its pipeline
+//! constants resolved for every pipeline the presenter builds (three modes, with and without
+//! the OETF), and translated to SPIR-V; and its uniform laid out as `PresentParams`.
+
+use polylight_viewer::present::PresentParams;
+
+const PRESENT_WGSL: &str = include_str!("../shaders/present.wgsl");
+
+#[test]
+fn every_present_pipeline_validates_and_translates() {
+    let module =
+        naga::front::wgsl::parse_str(PRESENT_WGSL).unwrap_or_else(|e| panic!("{}", e.emit_to_string(PRESENT_WGSL)));
+    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
+        .validate(&module)
+        .expect("present.wgsl validates");
+    for mode in 0..3u32 {
+        for oetf in [0.0, 1.0] {
+            let mut constants = naga::back::PipelineConstants::default();
+            constants.insert("MODE".to_owned(), f64::from(mode));
+            constants.insert("APPLY_OETF".to_owned(), oetf);
+            let (m, info) = naga::back::pipeline_constants::process_overrides(&module, &info, None, &constants)
+                .unwrap_or_else(|e| panic!("mode {mode}, oetf {oetf}: {e}"));
+            let words = naga::back::spv::write_vec(&m, &info, &naga::back::spv::Options::default(), None)
+                .unwrap_or_else(|e| panic!("mode {mode}, oetf {oetf}: SPIR-V: {e}"));
+            assert!(!words.is_empty());
+        }
+    }
+}
+
+#[test]
+fn params_match_the_shader_uniform() {
+    let module = naga::front::wgsl::parse_str(PRESENT_WGSL).expect("present.wgsl parses");
+    let ty = module.types.iter().find(|(_, t)| t.name.as_deref() == Some("Params")).expect("struct Params").1;
+    let naga::TypeInner::Struct { members, span } = &ty.inner else { panic!("Params is not a struct") };
+    assert_eq!(*span as usize, size_of::<PresentParams>(), "Params size");
+    let offsets: Vec<(String, u32)> = members.iter().map(|m| (m.name.clone().unwrap_or_default(), m.offset)).collect();
+    let host = [
+        ("mode", std::mem::offset_of!(PresentParams, mode)),
+        ("apply_oetf", std::mem::offset_of!(PresentParams, apply_oetf)),
+        ("exposure", std::mem::offset_of!(PresentParams, exposure)),
+        ("heat_max", std::mem::offset_of!(PresentParams, heat_max)),
+        ("eps", std::mem::offset_of!(PresentParams, eps)),
+    ];
+    for (name, offset) in host {
+        let wgsl = offsets.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("no field {name} in Params"));
+        assert_eq!(wgsl.1 as usize, offset, "offset of {name}");
+    }
+}
