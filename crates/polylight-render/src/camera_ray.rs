@@ -102,6 +102,7 @@ impl RayRows {
 
     /// The unit directions of pixels `0..width` of row `y` (`width` at most the image's) into
     /// `dir` (x, y, z; resized to `width`).
+    #[inline(always)]
     pub fn row(&self, y: u32, width: u32, dir: &mut [Vec<f64>; 3]) {
         let h = f64::from(self.rays.height);
         let sy = (1.0 - 2.0 * (f64::from(y) + 0.5) / h) * self.rays.tan_half_fov;

@@ -30,7 +30,7 @@
 
 use crate::camera_ray::{CameraRays, RayRows};
 use crate::hdr_image::HdrImage;
-use crate::intersect::{Hit, RowScratch, SceneGeometry};
+use crate::intersect::{Hit, RowHits, RowScratch, SceneGeometry};
 use crate::simd::{
     GBuffer, KernelLight, LaneShapeLight, MaterialTables, ShapeMaterials, shade_gbuffer, shade_shape_row,
 };
@@ -86,7 +86,8 @@ pub fn render_cpu(scene: &Scene, width: u32, height: u32) -> CpuRender {
             },
             |((gbuffer, scratch), hits, other), (y, row)| {
                 let keep = scalar_only.then_some(&mut *hits);
-                visibility_row_keeping(&geometry, &rays, eye, y as u32, row.len() as u32, (gbuffer, scratch), keep);
+                let buffers = (&mut *gbuffer, &mut *scratch);
+                crate::simd::dispatch::visibility_row(&geometry, &rays, eye, y as u32, row.len() as u32, buffers, keep);
                 let mut non_finite = shade_gbuffer(gbuffer, &tables, &lights, row);
                 if scalar_only {
                     non_finite += other.add(&others, hits, eye, row);
@@ -166,11 +167,14 @@ pub fn visibility_row(
     gbuffer: &mut GBuffer,
     scratch: &mut RowScratch,
 ) {
-    visibility_row_keeping(geometry, rays, eye, y, width, (gbuffer, scratch), None);
+    crate::simd::dispatch::visibility_row(geometry, rays, eye, y, width, (gbuffer, scratch), None);
 }
 
 /// [`visibility_row`] that also keeps the f64 hits (one per pixel) in `hits` when given.
-fn visibility_row_keeping(
+/// Inlined, with what it calls, into [`crate::simd::dispatch::visibility_row`]'s AVX2 function,
+/// where LLVM vectorises the row loops four f64 wide.
+#[inline(always)]
+pub(crate) fn visibility_row_keeping(
     geometry: &SceneGeometry,
     rays: &RayRows,
     eye: DVec3,
@@ -183,14 +187,24 @@ fn visibility_row_keeping(
     if let Some(hits) = hits.as_deref_mut() {
         hits.clear();
     }
-    let mut x = 0;
-    geometry.intersect_row(rays, y, width, scratch, |hit| {
-        gbuffer.set(x, hit.as_ref(), eye);
-        x += 1;
-        if let Some(hits) = hits.as_deref_mut() {
+    geometry.intersect_row(rays, y, width, scratch, &mut GBufferRow { gbuffer, eye, hits });
+}
+
+/// A row's hits into its G-buffer (and kept, when asked).
+struct GBufferRow<'a> {
+    gbuffer: &'a mut GBuffer,
+    eye: DVec3,
+    hits: Option<&'a mut Vec<Option<Hit>>>,
+}
+
+impl RowHits for GBufferRow<'_> {
+    #[inline(always)]
+    fn hit(&mut self, x: usize, hit: Option<Hit>) {
+        self.gbuffer.set(x, hit.as_ref(), self.eye);
+        if let Some(hits) = self.hits.as_deref_mut() {
             hits.push(hit);
         }
-    });
+    }
 }
 
 /// The scalar f64 renderer: [`shade_point`] at every pixel, rows in parallel. The reference

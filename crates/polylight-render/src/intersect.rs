@@ -18,7 +18,7 @@ use crate::{Scene, Shape};
 use glam::{DAffine3, DMat3, DVec3};
 use mesh_bvh::MeshBvh;
 use primitives::{hit_box, hit_plane, hit_sphere};
-pub use row::RowScratch;
+pub use row::{RowHits, RowScratch};
 
 /// Hits closer than this along a ray (in world units) are ignored.
 pub const T_MIN: f64 = 1e-9;

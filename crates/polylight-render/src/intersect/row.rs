@@ -33,17 +33,25 @@ pub struct RowScratch {
     bound_disc: Vec<f64>,
 }
 
+/// Takes a row's hits in pixel order. A trait rather than a closure: a method inlines into the
+/// AVX2 function that runs the row (`simd::dispatch::visibility_row`), a closure may not.
+pub trait RowHits {
+    /// The hit (or miss) of pixel `x`.
+    fn hit(&mut self, x: usize, hit: Option<Hit>);
+}
+
+/// Collects the hits.
+impl RowHits for Vec<Option<Hit>> {
+    fn hit(&mut self, _x: usize, hit: Option<Hit>) {
+        self.push(hit);
+    }
+}
+
 impl SceneGeometry {
     /// The nearest hit of each pixel `0..width` of row `y`, in order, passed to `emit`: equal
     /// to [`Self::intersect`] of [`crate::CameraRays::ray`] at each pixel.
-    pub fn intersect_row(
-        &self,
-        rows: &RayRows,
-        y: u32,
-        width: u32,
-        scratch: &mut RowScratch,
-        mut emit: impl FnMut(Option<Hit>),
-    ) {
+    #[inline(always)]
+    pub fn intersect_row(&self, rows: &RayRows, y: u32, width: u32, scratch: &mut RowScratch, emit: &mut impl RowHits) {
         rows.row(y, width, &mut scratch.dir);
         let n = scratch.dir[0].len();
         // Resized once (rows share a width), then filled: `fill` vectorises, a `resize` from
@@ -67,7 +75,7 @@ impl SceneGeometry {
         for (i, (((&x, &y), &z), (&t, &object))) in dirs.zip(scratch.t.iter().zip(&scratch.object)).enumerate() {
             let ray = Ray { origin, dir: DVec3::new(x, y, z) };
             let local_normal = |k: usize| scratch.local_normal[k][i];
-            emit(self.finish_hit(&ray, t, object, local_normal, self.meshes.as_ref()));
+            emit.hit(i, self.finish_hit(&ray, t, object, local_normal, self.meshes.as_ref()));
         }
     }
 
@@ -100,6 +108,7 @@ impl SceneGeometry {
 
 /// `hit_plane` of every pixel's ray (local origin `o`) against one plane, keeping the nearer
 /// hits: `DAffine3::transform_vector3` and `hit_plane`'s operations in their order.
+#[inline(always)]
 fn plane_row(o: DVec3, object: &Prepared, index: u64, scratch: &mut RowScratch) {
     let m = object.world_to_local.matrix3;
     let n = scratch.t.len();
@@ -124,6 +133,7 @@ fn plane_row(o: DVec3, object: &Prepared, index: u64, scratch: &mut RowScratch) 
 /// which rays meet the object's bounding sphere; then the scalar test of those alone. Most of a
 /// row's rays miss a small object (the default scene at 1280x720: the boxes and spheres took a
 /// quarter of the frame's time, tested at every pixel).
+#[inline(always)]
 fn solid_row(o: DVec3, object: &Prepared, index: u64, scratch: &mut RowScratch) {
     let n = scratch.t.len();
     for normal in &mut scratch.local_normal {
@@ -190,8 +200,8 @@ mod tests {
             let rows = RayRows::new(rays);
             let mut scratch = RowScratch::default();
             for y in 0..h {
-                let mut row = Vec::new();
-                geometry.intersect_row(&rows, y, w, &mut scratch, |hit| row.push(hit));
+                let mut row: Vec<Option<Hit>> = Vec::new();
+                geometry.intersect_row(&rows, y, w, &mut scratch, &mut row);
                 assert_eq!(row.len(), w as usize);
                 for (x, got) in row.into_iter().enumerate() {
                     let want = geometry.intersect(&rays.ray(x as u32, y));

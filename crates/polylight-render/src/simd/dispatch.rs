@@ -20,8 +20,11 @@ use super::kernel::shade_gbuffer_lanes;
 use super::lanes::Lanes;
 use super::light::KernelLight;
 use super::table::MaterialTables;
+use crate::camera_ray::RayRows;
+use crate::intersect::{Hit, RowScratch, SceneGeometry};
 #[cfg(target_arch = "x86_64")]
 use avx2_lanes::F8;
+use glam::DVec3;
 use std::sync::OnceLock;
 
 /// Which lanes shade a G-buffer.
@@ -100,6 +103,43 @@ fn shade_gbuffer_avx2(
     shade_gbuffer_lanes::<F8>(gbuffer, tables, lights, out)
 }
 
+/// Primary visibility of one row ([`crate::cpu::visibility_row_keeping`]), compiled for AVX2
+/// and FMA on CPUs that have them (the path [`KernelPath::detect`] picks): the same IEEE
+/// operations, so the same hits (LLVM never fuses a multiply and an add on its own), with the
+/// row loops four f64 wide instead of scalar.
+pub(crate) fn visibility_row(
+    geometry: &SceneGeometry,
+    rays: &RayRows,
+    eye: DVec3,
+    y: u32,
+    width: u32,
+    buffers: (&mut GBuffer, &mut RowScratch),
+    hits: Option<&mut Vec<Option<Hit>>>,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if KernelPath::detect() == KernelPath::Avx2 {
+        // SAFETY: `detect` picks AVX2 only where `available` found AVX2 and FMA, the features
+        // `visibility_row_avx2` is compiled for.
+        return unsafe { visibility_row_avx2(geometry, rays, eye, y, width, buffers, hits) };
+    }
+    crate::cpu::visibility_row_keeping(geometry, rays, eye, y, width, buffers, hits);
+}
+
+/// [`visibility_row`]'s AVX2 function.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn visibility_row_avx2(
+    geometry: &SceneGeometry,
+    rays: &RayRows,
+    eye: DVec3,
+    y: u32,
+    width: u32,
+    buffers: (&mut GBuffer, &mut RowScratch),
+    hits: Option<&mut Vec<Option<Hit>>>,
+) {
+    crate::cpu::visibility_row_keeping(geometry, rays, eye, y, width, buffers, hits);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -108,6 +148,54 @@ mod tests {
     use crate::cpu::visibility_row;
     use crate::intersect::{RowScratch, SceneGeometry};
     use polylight::LtcTable;
+
+    /// The AVX2-compiled visibility against the baseline one over the shipped scenes and a
+    /// view from below the floor: the same G-buffer and f64 hits, bit for bit.
+    #[test]
+    fn avx2_visibility_gives_the_same_hits() {
+        if !KernelPath::Avx2.available() {
+            eprintln!("no AVX2 + FMA on this CPU: only the portable visibility runs");
+            return;
+        }
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+        let mut scenes: Vec<Scene> = ["default", "grazing", "many", "shapes", "mesh", "huge", "tiny"]
+            .iter()
+            .map(|name| Scene::load(dir.join(format!("{name}.toml"))).expect("shipped scene"))
+            .collect();
+        let mut below = Scene::default_scene();
+        below.camera.position.y = -2.0;
+        scenes.push(below);
+        let (w, h) = (83, 47);
+        let bits = |g: &GBuffer| -> Vec<u32> {
+            g.position
+                .iter()
+                .chain(&g.normal)
+                .flatten()
+                .map(|v| v.to_bits())
+                .chain(g.material.iter().copied())
+                .collect()
+        };
+        let mut hit_count = 0;
+        for scene in &scenes {
+            let geometry = SceneGeometry::new(scene);
+            let rows = RayRows::new(CameraRays::new(&scene.camera, w, h));
+            let eye = scene.camera.position;
+            let mut wide = (GBuffer::default(), RowScratch::default(), Vec::new());
+            let mut base = (GBuffer::default(), RowScratch::default(), Vec::new());
+            for y in 0..h {
+                // SAFETY: AVX2 and FMA were detected above.
+                unsafe {
+                    visibility_row_avx2(&geometry, &rows, eye, y, w, (&mut wide.0, &mut wide.1), Some(&mut wide.2));
+                }
+                let buffers = (&mut base.0, &mut base.1);
+                crate::cpu::visibility_row_keeping(&geometry, &rows, eye, y, w, buffers, Some(&mut base.2));
+                assert_eq!(bits(&wide.0), bits(&base.0), "row {y}: G-buffers differ");
+                assert_eq!(wide.2, base.2, "row {y}: hits differ");
+                hit_count += base.2.iter().filter(|h| h.is_some()).count();
+            }
+        }
+        assert!(hit_count > (w * h) as usize, "{hit_count} hits");
+    }
 
     /// Both paths over the shipped scenes' G-buffers (every row at 97x41: misses, grazing
     /// views, several materials, lights above, below and across the horizon) and over a

@@ -50,7 +50,7 @@ impl GBuffer {
 
     /// Writes pixel `i` (below the length given to [`Self::reset`]): a hit seen from `eye`, or a
     /// miss; what [`Self::push`] appends.
-    #[inline]
+    #[inline(always)]
     pub fn set(&mut self, i: usize, hit: Option<&Hit>, eye: DVec3) {
         let Some(hit) = hit else {
             let [px, py, pz] = &mut self.position;
