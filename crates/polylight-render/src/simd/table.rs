@@ -136,10 +136,12 @@ impl MaterialTables {
         let last = L::splat((self.size - 1) as f32);
         // The lower texel; the upper is the next row, whose difference the row stores (the
         // clamp to the last row is stored as a zero difference). Clamped, so exact as an index.
-        let i0 = fl.max(zero).min(last).to_lanes();
+        // Small whole numbers read from the bits of `i + 2^23` (the f32 whose unit is 1): a
+        // float-to-integer cast per lane is a saturating conversion, 16 instructions a pixel.
+        let i0 = (fl.max(zero).min(last) + L::splat(TWO_POW_23)).to_lanes();
         let mut rows = [0usize; MAX_LANES];
         for ((row, m), i) in rows.iter_mut().zip(material).zip(i0) {
-            *row = *m as usize * self.size + i as usize;
+            *row = *m as usize * self.size + (i.to_bits() - TWO_POW_23.to_bits()) as usize;
         }
         let first = rows[0];
         let mut shared = true;
@@ -202,6 +204,9 @@ impl MaterialTables {
         out
     }
 }
+
+/// 2^23: adding it to a whole number below 2^23 leaves the number in the low mantissa bits.
+const TWO_POW_23: f32 = 8_388_608.0;
 
 /// `x` clamped to [0, 1]; max/min with the constant first map NaN to the constant, like
 /// `clamp01` in [`LtcTable::lookup`]. (A function, not a closure: closures may be left out of
