@@ -3,6 +3,7 @@
 //! (`shaders/present.wgsl`), into the window or into an offscreen target for screenshots.
 
 use polylight_render::HdrImage;
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// The radiance textures' format: full f32, as the renderers produce.
@@ -37,6 +38,8 @@ pub struct Presenter {
     pipelines: HashMap<(wgpu::TextureFormat, u32), wgpu::RenderPipeline>,
     params: wgpu::Buffer,
     textures: Option<Textures>,
+    /// RGBA texels of the last upload, kept so that the next one reuses the memory.
+    texels: Vec<[f32; 4]>,
 }
 
 struct Textures {
@@ -94,7 +97,7 @@ impl Presenter {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        Self { layout, pipeline_layout, module, pipelines: HashMap::new(), params, textures: None }
+        Self { layout, pipeline_layout, module, pipelines: HashMap::new(), params, textures: None, texels: Vec::new() }
     }
 
     /// The size of the radiance textures, if any were uploaded.
@@ -168,7 +171,7 @@ impl Presenter {
                 t
             }
         };
-        write(queue, &texture, image);
+        write(queue, &texture, image, &mut self.texels);
     }
 
     /// Uploads the reference radiance; ignored when its size is not the LTC image's (a
@@ -177,7 +180,7 @@ impl Presenter {
         if let Some(t) = &self.textures
             && (t.width, t.height) == (image.width, image.height)
         {
-            write(queue, &t.reference, image);
+            write(queue, &t.reference, image, &mut self.texels);
         }
     }
 
@@ -308,12 +311,15 @@ impl Presenter {
     }
 }
 
-/// Writes `image` (RGB f32) into an Rgba32Float texture of its size.
-fn write(queue: &wgpu::Queue, texture: &wgpu::Texture, image: &HdrImage) {
-    let texels: Vec<[f32; 4]> = image.pixels.iter().map(|p| [p[0], p[1], p[2], 1.0]).collect();
+/// Writes `image` (RGB f32) into an Rgba32Float texture of its size, through `texels`. The
+/// texels are filled on all threads into memory kept from the last upload (1280x720: a fresh
+/// buffer filled on one thread took 3.5 ms a frame).
+fn write(queue: &wgpu::Queue, texture: &wgpu::Texture, image: &HdrImage, texels: &mut Vec<[f32; 4]>) {
+    texels.resize(image.pixels.len(), [0.0; 4]);
+    texels.par_iter_mut().zip(&image.pixels).for_each(|(t, p)| *t = [p[0], p[1], p[2], 1.0]);
     queue.write_texture(
         texture.as_image_copy(),
-        bytemuck::cast_slice(&texels),
+        bytemuck::cast_slice(texels),
         wgpu::TexelCopyBufferLayout {
             offset: 0,
             bytes_per_row: Some(image.width * 16),
