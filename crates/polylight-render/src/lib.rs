@@ -128,6 +128,8 @@ pub mod intersect;
 pub mod reference_render;
 pub mod scene;
 pub mod simd;
+#[cfg(test)]
+mod test_scenes;
 
 pub use camera_ray::{CameraRays, Ray};
 pub use cpu::{CpuRender, render_cpu, shade_point};

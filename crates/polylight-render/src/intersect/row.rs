@@ -178,20 +178,13 @@ fn solid_row(o: DVec3, object: &Prepared, index: u64, scratch: &mut RowScratch) 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{CameraRays, Scene};
+    use crate::CameraRays;
 
     /// Every pixel of every shipped scene (planes, boxes, spheres, meshes), and of a plane
     /// seen from below: the row path gives exactly `intersect`'s hits.
     #[test]
     fn rows_equal_per_pixel_intersections() {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
-        let mut scenes: Vec<Scene> = ["default", "mesh", "shapes", "grazing", "many"]
-            .iter()
-            .map(|name| Scene::load(dir.join(format!("{name}.toml"))).expect("shipped scene"))
-            .collect();
-        let mut below = Scene::default_scene();
-        below.camera.position.y = -2.0;
-        scenes.push(below);
+        let scenes = crate::test_scenes::shipped_and_below(&["default", "mesh", "shapes", "grazing", "many"]);
         let (w, h) = (61, 37);
         let (mut hits, mut total) = (0, 0);
         for scene in &scenes {

@@ -157,14 +157,8 @@ mod tests {
             eprintln!("no AVX2 + FMA on this CPU: only the portable visibility runs");
             return;
         }
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
-        let mut scenes: Vec<Scene> = ["default", "grazing", "many", "shapes", "mesh", "huge", "tiny"]
-            .iter()
-            .map(|name| Scene::load(dir.join(format!("{name}.toml"))).expect("shipped scene"))
-            .collect();
-        let mut below = Scene::default_scene();
-        below.camera.position.y = -2.0;
-        scenes.push(below);
+        let scenes =
+            crate::test_scenes::shipped_and_below(&["default", "grazing", "many", "shapes", "mesh", "huge", "tiny"]);
         let (w, h) = (83, 47);
         let bits = |g: &GBuffer| -> Vec<u32> {
             g.position
