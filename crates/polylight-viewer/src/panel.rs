@@ -271,14 +271,7 @@ fn light_section(ui: &mut egui::Ui, session: &Session, actions: &mut Vec<Action>
             actions.push(Action::ScaleLight(1.1));
         }
     });
-    ui.label("colour (linear)");
-    if let Some(col) = drag3(ui, light.color, 0.01, Some((0.0, 100.0))) {
-        actions.push(Action::LightColor(col));
-    }
-    let mut intensity = light.intensity;
-    if ui.add(egui::DragValue::new(&mut intensity).speed(0.05).range(0.0..=1e6).prefix("intensity ")).changed() {
-        actions.push(Action::LightIntensity(intensity));
-    }
+    emission_ui(ui, light.color, light.intensity, actions);
     let mut sides = light.vertices.len();
     if ui.add(egui::Slider::new(&mut sides, 3..=16).text("vertices (regular)")).changed() {
         actions.push(Action::LightSides(sides));
@@ -304,6 +297,18 @@ fn light_section(ui: &mut egui::Ui, session: &Session, actions: &mut Vec<Action>
 }
 
 /// The selected light's rotate buttons: ±15° about the world x, y and z axes, through its centre.
+/// Colour and intensity of the selected light (polygon or shape).
+fn emission_ui(ui: &mut egui::Ui, color: DVec3, intensity: f64, actions: &mut Vec<Action>) {
+    ui.label("colour (linear)");
+    if let Some(col) = drag3(ui, color, 0.01, Some((0.0, 100.0))) {
+        actions.push(Action::LightColor(col));
+    }
+    let mut intensity = intensity;
+    if ui.add(egui::DragValue::new(&mut intensity).speed(0.05).range(0.0..=1e6).prefix("intensity ")).changed() {
+        actions.push(Action::LightIntensity(intensity));
+    }
+}
+
 fn rotate_buttons(ui: &mut egui::Ui, actions: &mut Vec<Action>) {
     ui.horizontal(|ui| {
         ui.label("rotate 15°:");
@@ -358,14 +363,7 @@ fn shape_light_section(ui: &mut egui::Ui, light: &ShapeLight, actions: &mut Vec<
         }
         Shape::Sphere(_) => {}
     }
-    ui.label("colour (linear)");
-    if let Some(col) = drag3(ui, light.color, 0.01, Some((0.0, 100.0))) {
-        actions.push(Action::LightColor(col));
-    }
-    let mut intensity = light.intensity;
-    if ui.add(egui::DragValue::new(&mut intensity).speed(0.05).range(0.0..=1e6).prefix("intensity ")).changed() {
-        actions.push(Action::LightIntensity(intensity));
-    }
+    emission_ui(ui, light.color, light.intensity, actions);
 }
 
 fn object_section(ui: &mut egui::Ui, session: &Session, actions: &mut Vec<Action>) {
