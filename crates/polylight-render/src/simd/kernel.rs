@@ -1,4 +1,4 @@
-//! The shading kernel: a chunk of G-buffer pixels at a time (lanes::LANES), every light, specular and diffuse.
+//! The shading kernel: a chunk of G-buffer pixels at a time (`Lane::N`), every light, specular and diffuse.
 //!
 //! Per chunk of pixels: the local frame `(T1, T2, N)` of `polylight::ShadingFrame` and one
 //! table lookup per pixel; then per light, the vertices relative to each pixel in its local

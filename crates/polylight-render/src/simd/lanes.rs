@@ -5,35 +5,14 @@
 use std::fmt::Debug;
 use std::ops::{Add, AddAssign, BitAnd, BitAndAssign, BitOr, BitOrAssign, BitXor, Div, Mul, Neg, Sub};
 
-/// The portable build's lane types: four lanes where the target has 128-bit vectors only
-/// (baseline x86-64), eight with AVX. Eight lanes on SSE2 are two registers per value, and the
-/// kernel's working set (frame, `M^-1`, vertex pairs) then overflows the 16 registers: with
-/// eight lanes a sixth of the instructions were spills to the stack (callgrind).
-#[cfg(target_feature = "avx")]
-mod width {
-    pub use wide::{f32x8 as Lanes, i32x8 as IntLanes, u32x8 as UintLanes};
-    /// Lanes per kernel step.
-    pub const LANES: usize = 8;
-    /// Lane-wise `i as f32`.
-    #[inline(always)]
-    #[must_use]
-    pub fn to_float(i: IntLanes) -> Lanes {
-        Lanes::from_i32x8(i)
-    }
-}
-#[cfg(not(target_feature = "avx"))]
-mod width {
-    pub use wide::{f32x4 as Lanes, i32x4 as IntLanes, u32x4 as UintLanes};
-    /// Lanes per kernel step.
-    pub const LANES: usize = 4;
-    /// Lane-wise `i as f32`.
-    #[inline(always)]
-    #[must_use]
-    pub fn to_float(i: IntLanes) -> Lanes {
-        Lanes::from_i32x4(i)
-    }
-}
-pub use width::{IntLanes, LANES, Lanes, UintLanes, to_float};
+/// The portable lanes: four SSE2 lanes, whatever the build's target features (wider lanes are
+/// chosen at run time, [`super::dispatch`]). Eight lanes on SSE2 are two registers per value,
+/// and the kernel's working set (frame, `M^-1`, vertex pairs) then overflows the 16 registers:
+/// with eight lanes a sixth of the instructions were spills to the stack (callgrind).
+pub use wide::f32x4 as Lanes;
+
+/// Lanes per portable kernel step.
+pub const LANES: usize = 4;
 
 /// The most lanes any [`Lane`] type has (arrays of lane values are this long; the first
 /// [`Lane::N`] are used).
