@@ -124,6 +124,8 @@ pub fn shade_chunk<L: Lane>(
     let diffuse_color = [colors[3], colors[4], colors[5]];
     // p in the local frame: a vertex L maps to R L - R p.
     let p_local = V3 { x: t1.dot(p), y: t2.dot(p), z: n.dot(p) };
+    let frame = Frame { t1, t2, n, p_local };
+    let m_inv = entry.m_inv;
     for light in lights {
         let normal = V3::splat(light.normal);
         let side = normal.dot(p) - L::splat(light.plane);
@@ -134,8 +136,6 @@ pub fn shade_chunk<L: Lane>(
         if lanes.none() {
             continue;
         }
-        let frame = Frame { t1, t2, n, p_local };
-        let m_inv = entry.m_inv;
         let vertices = &light.vertices[..light.len];
         let integrals = match vertices.len() {
             3 => integrals_n::<_, 3>(&frame, vertices, m_inv, lanes),
@@ -186,13 +186,7 @@ impl<L: Lane> Frame<L> {
 /// see some of it above the horizon (`None` when none does: exactly 0, as in the scalar path).
 #[inline(always)]
 fn integrals<L: Lane>(local: &[V3<L>], m_inv: [L; 4], lanes: L) -> Option<(L, L, L)> {
-    let zero = L::ZERO;
-    let (mut any_above, mut all_in) = (L::ZERO, L::ALL);
-    for v in local {
-        let z = v.z;
-        any_above |= z.simd_gt(zero);
-        all_in &= z.simd_ge(zero);
-    }
+    let (any_above, all_in) = horizon_masks(local);
     let lanes = lanes & any_above;
     if lanes.none() {
         return None;
@@ -200,6 +194,17 @@ fn integrals<L: Lane>(local: &[V3<L>], m_inv: [L; 4], lanes: L) -> Option<(L, L,
     let (diffuse, specular) =
         if (all_in | not(lanes)).all() { above_horizon(local, m_inv, lanes) } else { crossing_horizon(local, m_inv) };
     Some((lanes, diffuse, specular))
+}
+
+/// The lanes where some vertex is above the horizon (`z > 0`), and where all are on or above it.
+#[inline(always)]
+fn horizon_masks<L: Lane>(local: &[V3<L>]) -> (L, L) {
+    let (mut any_above, mut all_in) = (L::ZERO, L::ALL);
+    for v in local {
+        any_above |= v.z.simd_gt(L::ZERO);
+        all_in &= v.z.simd_ge(L::ZERO);
+    }
+    (any_above, all_in)
 }
 
 /// [`integrals`] for an `N`-gon known at compile time: each vertex computed once.
@@ -210,16 +215,11 @@ fn integrals_n<L: Lane, const N: usize>(
     m_inv: [L; 4],
     lanes: L,
 ) -> Option<(L, L, L)> {
-    let zero = L::ZERO;
     let mut vertices = [V3::default(); N];
     for (v, w) in vertices.iter_mut().zip(world) {
         *v = frame.vertex(*w);
     }
-    let (mut any_above, mut all_in) = (L::ZERO, L::ALL);
-    for v in &vertices {
-        any_above |= v.z.simd_gt(zero);
-        all_in &= v.z.simd_ge(zero);
-    }
+    let (any_above, all_in) = horizon_masks(&vertices);
     let lanes = lanes & any_above;
     if lanes.none() {
         return None;
