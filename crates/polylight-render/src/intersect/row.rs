@@ -6,12 +6,11 @@
 //! is computed once; a plane then costs one division per pixel (`t = -o.y / d.y`), and its
 //! world normal (`normalize(A^-T y)`, flipped to face the ray) is computed once per object.
 
-use super::mesh_bvh::MeshBvh;
 use super::primitives::{hit_box, hit_sphere};
 use super::{Hit, Prepared, SceneGeometry, T_MIN};
 use crate::Shape;
 use crate::camera_ray::{Ray, RayRows};
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 
 /// No object hit (yet) at a pixel.
 const NO_OBJECT: u64 = u64::MAX;
@@ -75,23 +74,16 @@ impl SceneGeometry {
         for (i, (((&x, &y), &z), (&t, &object))) in dirs.zip(scratch.t.iter().zip(&scratch.object)).enumerate() {
             let ray = Ray { origin, dir: DVec3::new(x, y, z) };
             let local_normal = |k: usize| scratch.local_normal[k][i];
-            emit.hit(i, self.finish_hit(&ray, t, object, local_normal, self.meshes.as_ref()));
+            emit.hit(i, self.finish_hit(&ray, t, object, local_normal));
         }
     }
 
     /// The hit of one pixel from its nearest analytic hit (`object` and distance `t`): the
     /// meshes up to it, else the object's normal and position, as [`Self::intersect`] makes them.
     #[inline(always)]
-    fn finish_hit(
-        &self,
-        ray: &Ray,
-        t: f64,
-        object: u64,
-        local_normal: impl Fn(usize) -> f64,
-        meshes: Option<&MeshBvh>,
-    ) -> Option<Hit> {
+    fn finish_hit(&self, ray: &Ray, t: f64, object: u64, local_normal: impl Fn(usize) -> f64) -> Option<Hit> {
         let t_max = if object == NO_OBJECT { f64::INFINITY } else { t };
-        if let Some((t, normal, material)) = meshes.and_then(|m| m.intersect(ray, t_max)) {
+        if let Some((t, normal, material)) = self.meshes.as_ref().and_then(|m| m.intersect(ray, t_max)) {
             return Some(Hit { t, position: ray.at(t), normal, material });
         }
         let object = self.objects.get(object as usize)?;
@@ -106,6 +98,17 @@ impl SceneGeometry {
     }
 }
 
+/// `m (x, y, z)` in `DMat3 * DVec3`'s order of operations (so the same bits as
+/// `DAffine3::transform_vector3`), on scalars so that the row loops vectorise.
+#[inline(always)]
+fn local_direction(m: &DMat3, x: f64, y: f64, z: f64) -> (f64, f64, f64) {
+    (
+        m.x_axis.x * x + m.y_axis.x * y + m.z_axis.x * z,
+        m.x_axis.y * x + m.y_axis.y * y + m.z_axis.y * z,
+        m.x_axis.z * x + m.y_axis.z * y + m.z_axis.z * z,
+    )
+}
+
 /// `hit_plane` of every pixel's ray (local origin `o`) against one plane, keeping the nearer
 /// hits: `DAffine3::transform_vector3` and `hit_plane`'s operations in their order.
 #[inline(always)]
@@ -115,10 +118,7 @@ fn plane_row(o: DVec3, object: &Prepared, index: u64, scratch: &mut RowScratch) 
     let [dx, dy, dz] = &scratch.dir;
     let (dx, dy, dz, best_t, best) = (&dx[..n], &dy[..n], &dz[..n], &mut scratch.t[..n], &mut scratch.object[..n]);
     for i in 0..n {
-        let (x, y, z) = (dx[i], dy[i], dz[i]);
-        let lx = m.x_axis.x * x + m.y_axis.x * y + m.z_axis.x * z;
-        let ly = m.x_axis.y * x + m.y_axis.y * y + m.z_axis.y * z;
-        let lz = m.x_axis.z * x + m.y_axis.z * y + m.z_axis.z * z;
+        let (lx, ly, lz) = local_direction(&m, dx[i], dy[i], dz[i]);
         let t = -o.y / ly;
         let (px, pz) = (o.x + lx * t, o.z + lz * t);
         // A hit's t is finite and the distance without a hit is infinite, so `t < best_t` is
@@ -149,9 +149,7 @@ fn solid_row(o: DVec3, object: &Prepared, index: u64, scratch: &mut RowScratch) 
     let (dx, dy, dz) = (&dx[..n], &dy[..n], &dz[..n]);
     scratch.bound_disc.resize(n, 0.0);
     for (((disc, &x), &y), &z) in scratch.bound_disc.iter_mut().zip(dx).zip(dy).zip(dz) {
-        let lx = m.x_axis.x * x + m.y_axis.x * y + m.z_axis.x * z;
-        let ly = m.x_axis.y * x + m.y_axis.y * y + m.z_axis.y * z;
-        let lz = m.x_axis.z * x + m.y_axis.z * y + m.z_axis.z * z;
+        let (lx, ly, lz) = local_direction(&m, x, y, z);
         let b = o.x * lx + o.y * ly + o.z * lz;
         *disc = b * b - (lx * lx + ly * ly + lz * lz) * c;
     }
