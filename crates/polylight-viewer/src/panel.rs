@@ -296,7 +296,6 @@ fn light_section(ui: &mut egui::Ui, session: &Session, actions: &mut Vec<Action>
     });
 }
 
-/// The selected light's rotate buttons: ±15° about the world x, y and z axes, through its centre.
 /// Colour and intensity of the selected light (polygon or shape).
 fn emission_ui(ui: &mut egui::Ui, color: DVec3, intensity: f64, actions: &mut Vec<Action>) {
     ui.label("colour (linear)");
@@ -309,6 +308,7 @@ fn emission_ui(ui: &mut egui::Ui, color: DVec3, intensity: f64, actions: &mut Ve
     }
 }
 
+/// The selected light's rotate buttons: ±15° about the world x, y and z axes, through its centre.
 fn rotate_buttons(ui: &mut egui::Ui, actions: &mut Vec<Action>) {
     ui.horizontal(|ui| {
         ui.label("rotate 15°:");
