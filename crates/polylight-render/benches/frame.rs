@@ -9,7 +9,9 @@
 //! - `shade_1080p_path/{portable,avx2}`: `shade_1080p/quads_1` on each kernel path this CPU
 //!   has (`KernelPath`), for their ratio.
 //! - `visibility_1080p/default`: primary visibility alone (the G-buffer of the default scene).
-//! - `render_cpu_1080p/default`: the whole `render_cpu` of the default scene (4 lights).
+//! - `render_cpu_1080p/default`: the whole `render_cpu` of the default scene (4 lights);
+//!   `default_rays_reused`: `render_cpu_reusing` of the same frame with its visibility kept
+//!   (a light or material edit in the viewer), for their ratio.
 //! - `render_270p/{simd,scalar}`: `render_cpu` and the scalar f64 `render_cpu_scalar` of the
 //!   default scene at 480x270, for their ratio.
 //! - `render_cpu_1080p_one_light/*`: the whole `render_cpu` frame of the floor lit by one light
@@ -25,7 +27,7 @@ use polylight_render::camera_ray::{CameraRays, RayRows};
 use polylight_render::cpu::{render_cpu_scalar, visibility_row};
 use polylight_render::intersect::RowScratch;
 use polylight_render::simd::{GBuffer, KernelLight, KernelPath, MaterialTables, shade_gbuffer, shade_gbuffer_on};
-use polylight_render::{Scene, SceneGeometry, render_cpu};
+use polylight_render::{Scene, SceneGeometry, VisibilityCache, render_cpu, render_cpu_reusing};
 use rayon::prelude::*;
 use std::fmt::Write;
 use std::hint::black_box;
@@ -180,6 +182,10 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("render_cpu_1080p");
     group.sample_size(10);
     group.bench_function("default", |b| b.iter(|| black_box(render_cpu(&scene, W, H))));
+    let mut cache = VisibilityCache::new();
+    group.bench_function("default_rays_reused", |b| {
+        b.iter(|| black_box(render_cpu_reusing(&scene, W, H, &mut cache)));
+    });
     group.finish();
 
     let mut group = c.benchmark_group("render_cpu_1080p_one_light");

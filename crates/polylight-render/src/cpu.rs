@@ -34,6 +34,7 @@ use crate::intersect::{Hit, RowHits, RowScratch, SceneGeometry};
 use crate::simd::{
     GBuffer, KernelLight, LaneShapeLight, MaterialTables, ShapeMaterials, shade_gbuffer, shade_shape_row,
 };
+use crate::visibility_cache::VisibilityCache;
 use crate::{Light, LightTexture, Scene, ShapeLight};
 use glam::{DMat3, DVec3};
 use polylight::horizon::transformed_sphere_form_factor;
@@ -57,8 +58,18 @@ pub struct CpuRender {
 /// computes [`shade_point`] in f32 (see [`crate::simd`] for how close it is).
 #[must_use]
 pub fn render_cpu(scene: &Scene, width: u32, height: u32) -> CpuRender {
-    let rays = RayRows::new(CameraRays::new(&scene.camera, width, height));
-    let geometry = SceneGeometry::new(scene);
+    render(scene, width, height, None)
+}
+
+/// [`render_cpu`] that keeps the G-buffer rows in `cache` and shades the stored ones again
+/// while the camera, the objects, the meshes and the size are those they were cast for (an
+/// edit of lights or materials only). The same image as [`render_cpu`], bit for bit.
+#[must_use]
+pub fn render_cpu_reusing(scene: &Scene, width: u32, height: u32, cache: &mut VisibilityCache) -> CpuRender {
+    render(scene, width, height, Some(cache))
+}
+
+fn render(scene: &Scene, width: u32, height: u32, cache: Option<&mut VisibilityCache>) -> CpuRender {
     let tables = MaterialTables::new(LtcTable::ggx(), &scene.materials);
     // Textured quads are shaded with the scalar core calls, like the shape lights.
     let lights: Vec<KernelLight> = scene
@@ -71,32 +82,87 @@ pub fn render_cpu(scene: &Scene, width: u32, height: u32) -> CpuRender {
     let shape_materials = ShapeMaterials::new(&scene.materials);
     let others =
         Others { scene, table: LtcTable::ggx(), tables: &tables, materials: &shape_materials, shapes: &shapes };
-    let scalar_only = has_scalar_only_lights(scene);
-    let eye = scene.camera.position;
+    let shading =
+        RowShading { tables: &tables, lights: &lights, others: &others, scalar_only: has_scalar_only_lights(scene) };
+    let (eye, scalar_only) = (scene.camera.position, shading.scalar_only);
+    let cast = || (SceneGeometry::new(scene), RayRows::new(CameraRays::new(&scene.camera, width, height)));
     let mut image = HdrImage::black(width, height);
     let row_len = width.max(1) as usize;
-    let non_finite_pixels = image
-        .pixels
-        .par_chunks_mut(row_len)
-        .enumerate()
-        .map_init(
-            || {
-                let buffers = (GBuffer::with_capacity(row_len), RowScratch::default());
-                (buffers, Vec::with_capacity(row_len), OtherLights::default())
-            },
-            |((gbuffer, scratch), hits, other), (y, row)| {
-                let keep = scalar_only.then_some(&mut *hits);
-                let buffers = (&mut *gbuffer, &mut *scratch);
-                crate::simd::dispatch::visibility_row(&geometry, &rays, eye, y as u32, row.len() as u32, buffers, keep);
-                let mut non_finite = shade_gbuffer(gbuffer, &tables, &lights, row);
-                if scalar_only {
-                    non_finite += other.add(&others, hits, eye, row);
-                }
-                non_finite
-            },
-        )
-        .sum();
+    let rows = image.pixels.par_chunks_mut(row_len);
+    let non_finite_pixels = match cache {
+        None => {
+            let (geometry, rays) = cast();
+            rows.enumerate()
+                .map_init(
+                    || {
+                        let buffers = (GBuffer::with_capacity(row_len), RowScratch::default());
+                        (buffers, Vec::with_capacity(row_len), OtherLights::default())
+                    },
+                    |((gbuffer, scratch), hits, other), (y, row)| {
+                        let keep = scalar_only.then_some(&mut *hits);
+                        let buffers = (&mut *gbuffer, &mut *scratch);
+                        crate::simd::dispatch::visibility_row(
+                            &geometry,
+                            &rays,
+                            eye,
+                            y as u32,
+                            row.len() as u32,
+                            buffers,
+                            keep,
+                        );
+                        shading.row(gbuffer, hits, other, row)
+                    },
+                )
+                .sum()
+        }
+        Some(cache) => {
+            let fresh = cache.prepare(scene, width, height, scalar_only).then(cast);
+            rows.zip(cache.rows.par_iter_mut())
+                .enumerate()
+                .map_init(
+                    || (RowScratch::default(), OtherLights::default()),
+                    |(scratch, other), (y, (row, cached))| {
+                        if let Some((geometry, rays)) = &fresh {
+                            let keep = scalar_only.then_some(&mut cached.hits);
+                            let buffers = (&mut cached.gbuffer, &mut *scratch);
+                            crate::simd::dispatch::visibility_row(
+                                geometry,
+                                rays,
+                                eye,
+                                y as u32,
+                                row.len() as u32,
+                                buffers,
+                                keep,
+                            );
+                        }
+                        shading.row(&cached.gbuffer, &cached.hits, other, row)
+                    },
+                )
+                .sum()
+        }
+    };
     CpuRender { image, non_finite_pixels }
+}
+
+/// What shades a row's G-buffer: the polygon kernel, then the lights it leaves out.
+struct RowShading<'a> {
+    tables: &'a MaterialTables,
+    lights: &'a [KernelLight],
+    others: &'a Others<'a>,
+    /// Whether the scene has lights the kernel leaves out (then the rows keep their hits).
+    scalar_only: bool,
+}
+
+impl RowShading<'_> {
+    /// Shades `row` from its `gbuffer` (and `hits`, when the scene needs them); returns the
+    /// count of non-finite pixels (written as 0).
+    fn row(&self, gbuffer: &GBuffer, hits: &[Option<Hit>], other: &mut OtherLights, row: &mut [[f32; 3]]) -> usize {
+        let mut non_finite = shade_gbuffer(gbuffer, self.tables, self.lights, row);
+        if self.scalar_only {
+            non_finite += other.add(self.others, hits, self.others.scene.camera.position, row);
+        }
+        non_finite
+    }
 }
 
 /// What [`render_cpu`] needs for the lights its polygon kernel leaves out.

@@ -9,8 +9,12 @@
 //! 3. the sRGB OETF (IEC 61966-2-1): `12.92 y` for `y <= 0.0031308`, else
 //!    `1.055 y^(1/2.4) - 0.055` ([`srgb_oetf`]);
 //! 4. quantisation to 8 bits, `round(255 v)`.
+//!
+//! [`tonemap_to_srgb8`] reads the four steps from a [`TonemapTable`] (the same bytes, tested to
+//! the last bit at every threshold, without a division and a `powf` per channel).
 
 use crate::hdr_image::HdrImage;
+use crate::tonemap_table::TonemapTable;
 use std::path::{Path, PathBuf};
 
 /// Why an image could not be written.
@@ -93,13 +97,8 @@ pub fn write_png(path: &Path, image: &HdrImage, exposure_ev: f64) -> Result<(), 
 /// The PNG's bytes, RGB row-major: the pipeline of the [module docs](self).
 #[must_use]
 pub fn tonemap_to_srgb8(image: &HdrImage, exposure_ev: f64) -> Vec<u8> {
-    let exposure = 2f64.powf(exposure_ev);
-    image
-        .pixels
-        .iter()
-        .flatten()
-        .map(|&x| (srgb_oetf(aces_fitted(f64::from(x) * exposure)) * 255.0).round() as u8)
-        .collect()
+    let table = TonemapTable::new(exposure_ev);
+    image.pixels.iter().flat_map(|&p| table.pixel(p)).collect()
 }
 
 /// Narkowicz's fit of the ACES filmic curve (2016):

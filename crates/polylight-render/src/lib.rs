@@ -130,9 +130,11 @@ pub mod scene;
 pub mod simd;
 #[cfg(test)]
 mod test_scenes;
+pub mod tonemap_table;
+pub mod visibility_cache;
 
 pub use camera_ray::{CameraRays, Ray};
-pub use cpu::{CpuRender, render_cpu, shade_point};
+pub use cpu::{CpuRender, render_cpu, render_cpu_reusing, shade_point};
 pub use hdr_image::HdrImage;
 pub use image_out::{ImageFormat, ImageOutError, write_image};
 pub use intersect::{Hit, SceneGeometry};
@@ -143,3 +145,4 @@ pub use scene::{
     Camera, Light, LightShape, LightTexture, Material, Object, Scene, SceneError, Shape, ShapeLight, Transform,
     TriangleMesh,
 };
+pub use visibility_cache::VisibilityCache;

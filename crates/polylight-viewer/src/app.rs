@@ -2,22 +2,24 @@
 //! that renders LTC through `polylight_gpu`, accumulates the reference and runs scripts.
 //!
 //! Keys (when egui does not have the keyboard): `R` reset the camera, `1`/`2`/`3` (or `Tab`)
-//! the modes LTC / reference / difference, `P` screenshot, `Ctrl+S` save the scene, `Escape`
-//! clear the selection.
+//! the modes LTC / reference / difference, `H` hide (or show) the panel, overlay and outlines,
+//! `P` screenshot, `Ctrl+S` save the scene, `Escape` clear the selection.
 
 use crate::ViewerOptions;
 use crate::controls::{Button, Modifiers, Mouse};
 use crate::error::ViewerError;
+use crate::finished_frame::FinishedFrame;
 use crate::panel::{self, PanelState, Request, Stats};
 use crate::present::{PresentParams, Presenter};
 use crate::reference_worker::ReferenceWorker;
 use crate::scene_toml;
 use crate::script::Step;
 use crate::session::{Action, Clipping, LtcBackend, Mode, Session};
+use glam::DVec3;
 use polylight_gpu::{GpuFrame, GpuRenderer};
-use polylight_render::HdrImage;
+use polylight_render::{HdrImage, VisibilityCache};
 use std::collections::VecDeque;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 use winit::application::ApplicationHandler;
@@ -37,6 +39,8 @@ struct Gfx {
     queue: wgpu::Queue,
     config: wgpu::SurfaceConfiguration,
     presenter: Presenter,
+    /// CPU-shaded LTC views as the window's bytes, where the window takes them.
+    finished: Option<FinishedFrame>,
     egui_ctx: egui::Context,
     egui_state: egui_winit::State,
     egui_renderer: egui_wgpu::Renderer,
@@ -45,8 +49,10 @@ struct Gfx {
 /// What is in the LTC texture: the session revision and size it was rendered for.
 type LtcKey = (u64, u32, u32);
 
-/// A running `bench` step.
+/// A running `bench` (or `bench-drag`) step.
 struct Bench {
+    /// `bench-drag`: the selected light's next move (it goes back and forth).
+    drag: Option<DVec3>,
     left: u32,
     frames: u32,
     total: Duration,
@@ -66,6 +72,15 @@ pub struct App {
     ltc_frame: Option<GpuFrame>,
     /// The LTC image read back for the session revision it shows (difference statistics).
     ltc_image: Option<(u64, HdrImage)>,
+    /// How many images `ltc_image` has held (a forced re-render keeps the revision).
+    ltc_images: u64,
+    /// A CPU-shaded `ltc_image` not yet uploaded to the presenter (only the reference and
+    /// difference modes read it there).
+    ltc_upload_pending: bool,
+    /// The CPU-shaded view's primary visibility, reshaded while only lights and materials change.
+    visibility: VisibilityCache,
+    /// Where the next presented frame is saved as the window shows it (`window-shot`).
+    window_shot: Option<PathBuf>,
     reference_eps: f32,
     panel: PanelState,
     stats: Stats,
@@ -88,6 +103,7 @@ impl App {
             scene_path: options.save_path.display().to_string(),
             heat_max: 0.1,
             status: String::new(),
+            hidden: false,
         };
         let script = options.script.clone().unwrap_or_default().into();
         Self {
@@ -100,6 +116,10 @@ impl App {
             ltc_key: None,
             ltc_frame: None,
             ltc_image: None,
+            ltc_images: 0,
+            ltc_upload_pending: false,
+            visibility: VisibilityCache::new(),
+            window_shot: None,
             reference_eps: 1e-12,
             panel,
             stats: Stats::default(),
@@ -156,8 +176,12 @@ impl App {
             .into_iter()
             .find(|m| caps.present_modes.contains(m))
             .unwrap_or(wgpu::PresentMode::Fifo);
+        let finished = FinishedFrame::for_window(format, caps.usages);
+        // COPY_SRC where offered, for `window-shot`.
         let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | if finished.is_some() { FinishedFrame::USAGE } else { wgpu::TextureUsages::empty() }
+                | (caps.usages & wgpu::TextureUsages::COPY_SRC),
             format,
             color_space: wgpu::SurfaceColorSpace::Auto,
             width: size.width.max(1),
@@ -197,7 +221,18 @@ impl App {
         let egui_renderer = egui_wgpu::Renderer::new(&device, format, egui_wgpu::RendererOptions::default());
         let presenter = Presenter::new(&device);
         self.gpu = Some(gpu);
-        self.gfx = Some(Gfx { window, surface, device, queue, config, presenter, egui_ctx, egui_state, egui_renderer });
+        self.gfx = Some(Gfx {
+            window,
+            surface,
+            device,
+            queue,
+            config,
+            presenter,
+            finished,
+            egui_ctx,
+            egui_state,
+            egui_renderer,
+        });
         Ok(())
     }
 
@@ -247,6 +282,7 @@ impl App {
                 };
                 self.act(&Action::SetMode(next));
             }
+            "h" => self.panel.hidden = !self.panel.hidden,
             "p" => self.request(Request::Screenshot, event_loop),
             "ctrl+s" => self.request(Request::SaveScene, event_loop),
             "escape" => self.act(&Action::Select(None)),
@@ -295,8 +331,13 @@ impl App {
     /// The view as presented (without the egui layer), as a PNG.
     fn screenshot(&mut self, path: &Path) -> Result<(), String> {
         let params = self.present_params();
+        let finished = self.finished_view();
         let gfx = self.gfx.as_mut().ok_or("no window")?;
-        let (w, h, rgb) = gfx.presenter.screenshot(&gfx.device, &gfx.queue, params)?;
+        let shot = if finished { gfx.finished.as_ref().and_then(FinishedFrame::rgb) } else { None };
+        let (w, h, rgb) = match shot {
+            Some(shot) => shot,
+            None => gfx.presenter.screenshot(&gfx.device, &gfx.queue, params)?,
+        };
         image::save_buffer_with_format(path, &rgb, w, h, image::ColorType::Rgb8, image::ImageFormat::Png)
             .map_err(|e| format!("writing {}: {e}", path.display()))
     }
@@ -314,15 +355,25 @@ impl App {
         let scene = self.session.scene_for_render();
         if self.session.backend == LtcBackend::Cpu && self.session.clipping == Clipping::Exact {
             let gfx = self.gfx.as_mut().ok_or_else(|| ViewerError::Start("no window".into()))?;
-            let render = polylight_render::render_cpu(&scene, w, h);
-            gfx.presenter.upload_ltc(&gfx.device, &gfx.queue, &render.image);
+            if force {
+                // A forced re-render (`bench`) measures the whole frame, rays included.
+                self.visibility.clear();
+            }
+            let render = polylight_render::render_cpu_reusing(&scene, w, h, &mut self.visibility);
+            if gfx.finished.is_some() {
+                self.ltc_upload_pending = true;
+            } else {
+                gfx.presenter.upload_ltc(&gfx.device, &gfx.queue, &render.image);
+            }
             // The presenter shows its own texture now; a later GPU frame is prepared afresh.
             self.ltc_frame = None;
             self.ltc_image = Some((self.session.revision, render.image));
-            self.stats.ltc_on = "the CPU";
+            self.ltc_images += 1;
+            self.stats.ltc_on = if self.visibility.reused() { "the CPU (rays reused)" } else { "the CPU" };
             return Ok(Some(self.ltc_done(key, start)));
         }
         self.stats.ltc_on = "the GPU";
+        self.ltc_upload_pending = false;
         let gpu = self.gpu.as_ref().ok_or_else(|| ViewerError::Start("no renderer".into()))?;
         let gfx = self.gfx.as_mut().ok_or_else(|| ViewerError::Start("no window".into()))?;
         let err = |e: polylight_gpu::GpuError| ViewerError::Start(e.to_string());
@@ -345,6 +396,35 @@ impl App {
         Ok(Some(self.ltc_done(key, start)))
     }
 
+    /// Whether the window shows the CPU-shaded LTC view as finished bytes (brought up to date
+    /// here) rather than through the present pass; otherwise the presenter gets any image it
+    /// has not seen.
+    fn finished_view(&mut self) -> bool {
+        let (revision, exposure_ev) = (self.session.revision, self.session.camera.camera.exposure_ev);
+        if self.session.mode == Mode::Ltc
+            && self.ltc_frame.is_none()
+            && let (Some(gfx), Some((shown, image))) = (self.gfx.as_mut(), &self.ltc_image)
+            && *shown == revision
+            && (image.width, image.height) == (gfx.config.width, gfx.config.height)
+            && let Some(finished) = gfx.finished.as_mut()
+        {
+            finished.update(self.ltc_images, image, exposure_ev);
+            return true;
+        }
+        self.upload_pending_ltc();
+        false
+    }
+
+    /// Uploads a CPU-shaded LTC image the presenter has not seen yet.
+    fn upload_pending_ltc(&mut self) {
+        if !std::mem::take(&mut self.ltc_upload_pending) {
+            return;
+        }
+        if let (Some(gfx), Some((_, image))) = (self.gfx.as_mut(), &self.ltc_image) {
+            gfx.presenter.upload_ltc(&gfx.device, &gfx.queue, image);
+        }
+    }
+
     /// Records that the LTC texture holds `key` (stopping a reference of another size); the
     /// time since `start`.
     fn ltc_done(&mut self, key: LtcKey, start: Instant) -> Duration {
@@ -361,6 +441,7 @@ impl App {
         if self.ltc_image.as_ref().is_none_or(|(r, _)| *r != revision) {
             let render = self.ltc_frame.as_ref()?.read_back().ok()?;
             self.ltc_image = Some((revision, render.image));
+            self.ltc_images += 1;
         }
         self.ltc_image.as_ref().map(|(_, image)| image)
     }
@@ -378,6 +459,8 @@ impl App {
                 self.reference_eps = eps as f32;
                 self.stats.mean_relative_error = self.ltc_image().map(|a| mean_relative_error(a, &p.mean, eps));
                 self.stats.reference_stderr = Some(p.relative_stderr);
+                // The presenter drops a reference of another size than its LTC image.
+                self.upload_pending_ltc();
                 if let Some(gfx) = self.gfx.as_mut() {
                     gfx.presenter.upload_reference(&gfx.queue, &p.mean);
                 }
@@ -443,13 +526,24 @@ impl App {
                     self.screenshot(&p).map_err(ViewerError::Script)?;
                     println!("polylight view: saved {}", p.display());
                 }
+                Step::WindowShot(p) => {
+                    // Taken as this frame is presented.
+                    self.window_shot = Some(p);
+                    return Ok(true);
+                }
                 Step::SaveScene(p) => {
                     scene_toml::save_from(&self.session.scene_for_render(), &p, self.options.scene_dir.as_deref())
                         .map_err(|e| ViewerError::Script(e.to_string()))?;
                     println!("polylight view: saved {}", p.display());
                 }
                 Step::Bench(n) => {
-                    self.bench = Some(Bench { left: n, frames: 0, total: Duration::ZERO, ltc: Duration::ZERO });
+                    self.bench =
+                        Some(Bench { drag: None, left: n, frames: 0, total: Duration::ZERO, ltc: Duration::ZERO });
+                    return Ok(true);
+                }
+                Step::BenchDrag(n) => {
+                    let drag = Some(DVec3::new(0.02, 0.0, 0.0));
+                    self.bench = Some(Bench { drag, left: n, frames: 0, total: Duration::ZERO, ltc: Duration::ZERO });
                     return Ok(true);
                 }
                 Step::Quit => return Ok(false),
@@ -475,13 +569,21 @@ impl App {
             event_loop.exit();
             return Ok(());
         }
-        let forced = self.bench.is_some();
+        // `bench` re-renders the same view; `bench-drag` moves the selected light each frame.
+        let forced = self.bench.as_ref().is_some_and(|b| b.drag.is_none());
+        if let Some(step) = self.bench.as_mut().and_then(|b| b.drag.as_mut()) {
+            let action = Action::MoveLight(*step);
+            *step = -*step;
+            self.session.apply(&action).map_err(|e| ViewerError::Script(format!("bench-drag: {e}")))?;
+        }
         if let Some(t) = self.update_ltc(forced)? {
             self.stats.ltc_ms = t.as_secs_f64() * 1000.0;
         }
         self.update_reference();
         let view = self.view_f64();
         let params = self.present_params();
+        let finished = self.finished_view();
+        self.stats.presented_by = if finished { "host bytes" } else { "the present pass" };
         let Some(gfx) = self.gfx.as_mut() else { return Ok(()) };
         let raw = gfx.egui_state.take_egui_input(&gfx.window);
         let mut produced = (Vec::new(), Vec::new());
@@ -513,7 +615,10 @@ impl App {
         };
         let target = frame.texture.create_view(&Default::default());
         let mut encoder = gfx.device.create_command_encoder(&Default::default());
-        gfx.presenter.encode(&gfx.device, &gfx.queue, &mut encoder, &target, gfx.config.format, params);
+        match gfx.finished.as_ref().filter(|_| finished) {
+            Some(bytes) => bytes.write(&gfx.queue, &frame.texture),
+            None => gfx.presenter.encode(&gfx.device, &gfx.queue, &mut encoder, &target, gfx.config.format, params),
+        }
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: [gfx.config.width, gfx.config.height],
             pixels_per_point: output.pixels_per_point,
@@ -541,6 +646,10 @@ impl App {
             gfx.egui_renderer.free_texture(id);
         }
         gfx.queue.submit(extra.into_iter().chain([encoder.finish()]));
+        if let Some(path) = self.window_shot.take() {
+            save_window_shot(gfx, &frame.texture, &path).map_err(ViewerError::Script)?;
+            println!("polylight view: saved {}", path.display());
+        }
         gfx.window.pre_present_notify();
         gfx.queue.present(frame);
         let (actions, requests) = produced;
@@ -559,12 +668,14 @@ impl App {
             if b.left == 0 {
                 let n = f64::from(b.frames);
                 println!(
-                    "polylight view: bench {} frames at {w}x{h}: {:.2} ms/frame ({:.1} fps), LTC render {:.2} ms/frame on {}, adapter {}",
+                    "polylight view: {} {} frames at {w}x{h}: {:.2} ms/frame ({:.1} fps), LTC render {:.2} ms/frame on {}, shown by {}, adapter {}",
+                    if b.drag.is_some() { "bench-drag" } else { "bench" },
                     b.frames,
                     b.total.as_secs_f64() * 1000.0 / n,
                     n / b.total.as_secs_f64(),
                     b.ltc.as_secs_f64() * 1000.0 / n,
                     self.stats.ltc_on,
+                    self.stats.presented_by,
                     self.stats.adapter
                 );
                 self.bench = None;
@@ -714,4 +825,21 @@ fn gfx_redraw(gfx: &Option<Gfx>) {
     if let Some(g) = gfx {
         g.window.request_redraw();
     }
+}
+
+/// Saves `texture`, the window's frame about to be presented, as a PNG.
+fn save_window_shot(gfx: &Gfx, texture: &wgpu::Texture, path: &Path) -> Result<(), String> {
+    use wgpu::TextureFormat as F;
+    if !gfx.config.usage.contains(wgpu::TextureUsages::COPY_SRC) {
+        return Err("window-shot: this window's surface cannot be read back (no COPY_SRC)".into());
+    }
+    let bgra = match gfx.config.format {
+        F::Rgba8Unorm | F::Rgba8UnormSrgb => false,
+        F::Bgra8Unorm | F::Bgra8UnormSrgb => true,
+        other => return Err(format!("window-shot reads 8-bit RGBA/BGRA windows, not {other:?}")),
+    };
+    let encoder = gfx.device.create_command_encoder(&Default::default());
+    let (w, h, rgb) = crate::readback::read_rgb8(&gfx.device, &gfx.queue, encoder, texture, bgra)?;
+    image::save_buffer_with_format(path, &rgb, w, h, image::ColorType::Rgb8, image::ImageFormat::Png)
+        .map_err(|e| format!("writing {}: {e}", path.display()))
 }

@@ -30,11 +30,13 @@
 pub mod app;
 pub mod controls;
 pub mod error;
+pub mod finished_frame;
 pub mod light_edit;
 pub mod orbit;
 pub mod panel;
 pub mod picking;
 pub mod present;
+pub mod readback;
 pub mod reference_worker;
 pub mod scene_toml;
 pub mod script;

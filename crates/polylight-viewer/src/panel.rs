@@ -19,6 +19,9 @@ pub struct Stats {
     pub adapter: String,
     /// What shaded the last LTC frame.
     pub ltc_on: &'static str,
+    /// What put the last frame's view into the window: "host bytes" (a CPU-shaded LTC view
+    /// tonemapped on the host, [`crate::finished_frame`]) or "the present pass".
+    pub presented_by: &'static str,
     /// Samples per pixel of the reference shown (0: none yet).
     pub reference_samples: u32,
     /// Mean relative error LTC vs reference (the difference mode's mean), if known.
@@ -38,6 +41,8 @@ pub struct PanelState {
     pub heat_max: f64,
     /// The last message (saved files, refused edits).
     pub status: String,
+    /// `H`: nothing drawn over the view (panel, overlay and outlines hidden).
+    pub hidden: bool,
 }
 
 /// Requests from the panel besides session actions.
@@ -59,6 +64,9 @@ pub fn ui(
 ) -> (Vec<Action>, Vec<Request>) {
     let mut actions = Vec::new();
     let mut requests = Vec::new();
+    if state.hidden {
+        return (actions, requests);
+    }
     outlines(ctx, session, view);
     overlay(ctx, session, stats);
     egui::Window::new("polylight").anchor(egui::Align2::RIGHT_TOP, [-8.0, 8.0]).default_width(260.0).show(ctx, |ui| {
@@ -84,7 +92,7 @@ pub fn ui(
             if !state.status.is_empty() {
                 ui.label(&state.status);
             }
-            ui.small("Drag: orbit · right/shift drag: pan · wheel: zoom · click: select · ctrl+drag: move light · ctrl+right drag: rotate · ctrl+wheel: scale · R reset · 1/2/3 modes · P screenshot · ctrl+S save");
+            ui.small("Drag: orbit · right/shift drag: pan · wheel: zoom · click: select · ctrl+drag: move light · ctrl+right drag: rotate · ctrl+wheel: scale · R reset · 1/2/3 modes · H hide the panel · P screenshot · ctrl+S save");
         });
     });
     (actions, requests)
@@ -99,8 +107,8 @@ fn overlay(ctx: &egui::Context, session: &Session, stats: &Stats) {
                 ui.colored_label(
                     egui::Color32::WHITE,
                     format!(
-                        "{:.1} ms/frame ({fps:.0} fps), LTC {:.1} ms on {}",
-                        stats.frame_ms, stats.ltc_ms, stats.ltc_on
+                        "{:.1} ms/frame ({fps:.0} fps), LTC {:.1} ms on {}, shown by {}",
+                        stats.frame_ms, stats.ltc_ms, stats.ltc_on, stats.presented_by
                     ),
                 );
                 ui.colored_label(egui::Color32::WHITE, &stats.adapter);

@@ -17,7 +17,9 @@
 //! mode ltc|reference|difference | clipping exact|sphere | shading gpu|cpu
 //! wait-samples 16              # until the reference holds 16 samples per pixel
 //! screenshot out.png | save-scene edited.toml
+//! window-shot win.png          # the next frame as the window shows it, panel included
 //! bench 60                     # re-render LTC for 60 frames, print the frame time
+//! bench-drag 60               # the same, the selected light moved back and forth each frame
 //! quit
 //! ```
 
@@ -47,10 +49,15 @@ pub enum Step {
     WaitSamples(u32),
     /// Save the view as a PNG.
     Screenshot(PathBuf),
+    /// Save the next frame as the window shows it (panel included) as a PNG.
+    WindowShot(PathBuf),
     /// Save the scene as TOML.
     SaveScene(PathBuf),
     /// Re-render LTC for this many frames and print the mean frame time.
     Bench(u32),
+    /// Move the selected light back and forth for this many frames (each one a re-render)
+    /// and print the mean frame time.
+    BenchDrag(u32),
     /// Close the viewer.
     Quit,
 }
@@ -119,7 +126,9 @@ fn parse_line(line: &str, steps: &mut Vec<Step>) -> Result<(), String> {
         "frames" | "frame" => Step::Frames(count("a frame count")?),
         "wait-samples" => Step::WaitSamples(count("a sample count")?),
         "bench" => Step::Bench(count("a frame count")?.max(1)),
+        "bench-drag" => Step::BenchDrag(count("a frame count")?.max(1)),
         "screenshot" => Step::Screenshot(path()?),
+        "window-shot" => Step::WindowShot(path()?),
         "save-scene" => Step::SaveScene(path()?),
         "quit" => Step::Quit,
         "key" => Step::Key(args.first().ok_or("`key` needs a key name")?.to_ascii_lowercase()),

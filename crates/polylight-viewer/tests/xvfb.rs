@@ -128,6 +128,7 @@ fn parent() -> Result<(), Outcome> {
     let dir = tempfile::tempdir().map_err(|e| fail(e.to_string()))?;
     let (shot, saved) = (dir.path().join("shot.png"), dir.path().join("edited.toml"));
     let shot_cpu = dir.path().join("shot_cpu.png");
+    let window = dir.path().join("window.png");
     // Light 0's centroid on screen in the initial view: the click must select it (checked
     // below through the intensity the script then sets).
     let default = test_scene();
@@ -143,9 +144,10 @@ fn parent() -> Result<(), Outcome> {
          drag left 200 250 260 240\nscroll 1\nselect-light 2\nlight-sides 5\nselect-object 1\nroughness 0.6\n\
          select-shape-light 0\nmove-light 0.5 -0.2 0.1\nlight-radius 0.15\nframes 1\n\
          mode reference\nframes 2\nmode ltc\nframes 1\nscreenshot {}\nshading cpu\nframes 1\nscreenshot {}\n\
-         save-scene {}\nquit\n",
+         key h\nwindow-shot {}\nsave-scene {}\nquit\n",
         shot.display(),
         shot_cpu.display(),
+        window.display(),
         saved.display()
     );
     let script_path = dir.path().join("script.txt");
@@ -179,7 +181,7 @@ fn parent() -> Result<(), Outcome> {
     if !status.success() {
         return Err(fail(format!("the viewer exited with {status}")));
     }
-    check(&gpu, (&shot, &shot_cpu), &saved, &default)
+    check(&gpu, (&shot, &shot_cpu, &window), &saved, &default)
 }
 
 fn load_png(path: &PathBuf) -> Result<(u32, u32, Vec<u8>), Outcome> {
@@ -195,7 +197,7 @@ fn steps(got: &[u8], want: &[u8]) -> (u8, usize) {
 
 fn check(
     gpu: &GpuRenderer,
-    (shot, shot_cpu): (&PathBuf, &PathBuf),
+    (shot, shot_cpu, window): (&PathBuf, &PathBuf, &PathBuf),
     saved: &Path,
     default: &Scene,
 ) -> Result<(), Outcome> {
@@ -244,6 +246,15 @@ fn check(
     if (cw, ch) != SIZE || max > 1 {
         return Err(fail(format!(
             "the CPU-shaded screenshot ({cw}x{ch}) differs from render_cpu by up to {max} steps ({bad} channels > 1)"
+        )));
+    }
+    // What reached the window with the panel hidden (on lavapipe, the host's bytes copied
+    // into it, no present pass): the same bytes.
+    let (ww, wh, got_window) = load_png(window)?;
+    let (max, bad) = steps(&got_window, &want_cpu);
+    if (ww, wh) != SIZE || max > 1 {
+        return Err(fail(format!(
+            "the window ({ww}x{wh}) differs from render_cpu by up to {max} steps ({bad} channels > 1)"
         )));
     }
     // Where the two renderers' bytes differ, so must the two screenshots (not a stale frame).

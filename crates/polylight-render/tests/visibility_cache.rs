@@ -1,0 +1,71 @@
+//! `render_cpu_reusing`: stored visibility is reshaded only while it shows the view, and the
+//! image is always `render_cpu`'s, bit for bit.
+
+use glam::DVec3;
+use polylight_render::{Scene, VisibilityCache, render_cpu, render_cpu_reusing};
+use std::path::Path;
+
+const SIZE: (u32, u32) = (96, 54);
+
+fn scene(name: &str) -> Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes").join(name);
+    Scene::load(path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Renders `scene` through `cache`; checks the image against `render_cpu` and that the rows
+/// were reused exactly when `expect_reuse`.
+fn check(cache: &mut VisibilityCache, scene: &Scene, size: (u32, u32), expect_reuse: bool, what: &str) {
+    let got = render_cpu_reusing(scene, size.0, size.1, cache);
+    assert_eq!(cache.reused(), expect_reuse, "{what}: reused {}", cache.reused());
+    assert!(got == render_cpu(scene, size.0, size.1), "{what}: the image is not render_cpu's");
+}
+
+#[test]
+fn light_and_material_edits_reuse_visibility_and_view_edits_recast() {
+    // The default scene (polygon lights only), shapes.toml (its shape lights and textured
+    // quad shade from the kept f64 hits) and mesh.toml (glTF meshes).
+    for name in ["default.toml", "shapes.toml", "mesh.toml"] {
+        let mut scene = scene(name);
+        let mut cache = VisibilityCache::new();
+        check(&mut cache, &scene, SIZE, false, &format!("{name}: first render"));
+        check(&mut cache, &scene, SIZE, true, &format!("{name}: unchanged"));
+        // Lights and materials: reshaded from the stored rows.
+        scene.lights[0].intensity *= 1.7;
+        scene.lights[0].color = DVec3::new(0.2, 0.9, 0.4);
+        scene.lights.pop();
+        scene.materials[0].roughness = 0.81;
+        scene.materials[0].base_color = DVec3::new(0.9, 0.1, 0.1);
+        check(&mut cache, &scene, SIZE, true, &format!("{name}: lights and a material edited"));
+        // What visibility depends on: cast again.
+        scene.camera.position += DVec3::new(0.05, 0.02, 0.0);
+        check(&mut cache, &scene, SIZE, false, &format!("{name}: camera moved"));
+        let other = (scene.objects[0].material + 1) % scene.materials.len();
+        scene.objects[0].material = other;
+        check(&mut cache, &scene, SIZE, false, &format!("{name}: an object's material swapped"));
+        check(&mut cache, &scene, (SIZE.0 + 8, SIZE.1), false, &format!("{name}: resized"));
+        cache.clear();
+        check(&mut cache, &scene, (SIZE.0 + 8, SIZE.1), false, &format!("{name}: cleared"));
+    }
+}
+
+#[test]
+fn rows_cast_without_hits_are_cast_again_when_a_shape_light_appears() {
+    let mut scene = scene("shapes.toml");
+    let shape_lights = std::mem::take(&mut scene.shape_lights);
+    scene.lights.retain(|l| l.texture.is_none());
+    let mut cache = VisibilityCache::new();
+    check(&mut cache, &scene, SIZE, false, "polygon lights only");
+    scene.shape_lights = shape_lights;
+    check(&mut cache, &scene, SIZE, false, "shape lights added");
+    check(&mut cache, &scene, SIZE, true, "unchanged");
+}
+
+#[test]
+fn an_empty_image_is_empty() {
+    let mut cache = VisibilityCache::new();
+    let scene = Scene::default_scene();
+    for size in [(0, 0), (0, 5), (5, 0)] {
+        let render = render_cpu_reusing(&scene, size.0, size.1, &mut cache);
+        assert_eq!(render.image.pixels.len(), 0, "{size:?}");
+    }
+}
