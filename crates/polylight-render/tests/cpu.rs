@@ -365,10 +365,10 @@ mod kernel {
         let tables = MaterialTables::new(LtcTable::ggx(), &scene.materials);
         let lights: Vec<_> = scene.lights.iter().map(|l| KernelLight::new(l, eye)).collect();
         let mut gbuffer = GBuffer::with_capacity(hits.len());
-        for hit in hits {
-            gbuffer.push(hit.as_ref(), eye);
+        gbuffer.reset(hits.len());
+        for (i, hit) in hits.iter().enumerate() {
+            gbuffer.set(i, hit.as_ref(), eye);
         }
-        gbuffer.pad();
         let mut out = vec![[f32::NAN; 3]; hits.len()];
         let non_finite = shade_gbuffer(&gbuffer, &tables, &lights, &mut out);
         (out.iter().map(|c| DVec3::from_array(c.map(f64::from))).collect(), non_finite)

@@ -12,16 +12,11 @@
 override MODE: u32 = 0u;
 override APPLY_OETF: bool = true;
 
-// `mode` and `apply_oetf` repeat the constants (the host's layout); the shader reads the constants.
 struct Params {
-    mode: u32,
-    apply_oetf: u32,
     exposure: f32,
     heat_max: f32,
     eps: f32,
-    pad0: f32,
-    pad1: f32,
-    pad2: f32,
+    pad: f32,
 }
 
 @group(0) @binding(0) var<uniform> params: Params;

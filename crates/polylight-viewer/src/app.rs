@@ -10,7 +10,7 @@ use crate::controls::{Button, Modifiers, Mouse};
 use crate::error::ViewerError;
 use crate::finished_frame::FinishedFrame;
 use crate::panel::{self, PanelState, Request, Stats};
-use crate::present::{PresentParams, Presenter};
+use crate::present::{PresentParams, PresentUniform, Presenter};
 use crate::reference_worker::ReferenceWorker;
 use crate::scene_toml;
 use crate::script::Step;
@@ -320,11 +320,12 @@ impl App {
                 Mode::Reference => 1,
                 Mode::Difference => 2,
             },
-            apply_oetf: 1,
-            exposure: 2f64.powf(self.session.camera.camera.exposure_ev) as f32,
-            heat_max: self.panel.heat_max as f32,
-            eps: self.reference_eps,
-            pad: [0.0; 3],
+            uniform: PresentUniform {
+                exposure: 2f64.powf(self.session.camera.camera.exposure_ev) as f32,
+                heat_max: self.panel.heat_max as f32,
+                eps: self.reference_eps,
+                pad: 0.0,
+            },
         }
     }
 

@@ -11,22 +11,27 @@ const RADIANCE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 /// Screenshot target: 8-bit, no sRGB store, so the shader's OETF writes the PNG's bytes.
 const SHOT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
-/// WGSL `Params`.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+/// What the present pass draws: the mode (a pipeline constant) and the uniform.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PresentParams {
     /// 0 LTC, 1 reference, 2 difference.
     pub mode: u32,
-    /// 1 to apply the sRGB OETF in the shader (non-sRGB targets).
-    pub apply_oetf: u32,
+    /// The shader's uniform.
+    pub uniform: PresentUniform,
+}
+
+/// WGSL `Params`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct PresentUniform {
     /// `2^exposure_ev`.
     pub exposure: f32,
     /// Relative error at the top of the heat map.
     pub heat_max: f32,
     /// Denominator floor of the relative error.
     pub eps: f32,
-    /// Padding to 32 bytes.
-    pub pad: [f32; 3],
+    /// Padding to 16 bytes.
+    pub pad: f32,
 }
 
 /// The present pass and its inputs.
@@ -93,7 +98,7 @@ impl Presenter {
         });
         let params = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("present params"),
-            size: std::mem::size_of::<PresentParams>() as u64,
+            size: std::mem::size_of::<PresentUniform>() as u64,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
@@ -225,8 +230,7 @@ impl Presenter {
         format: wgpu::TextureFormat,
         params: PresentParams,
     ) {
-        let params = PresentParams { apply_oetf: u32::from(!format.is_srgb()), ..params };
-        queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
+        queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&params.uniform));
         self.pipeline(device, format, params.mode);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("present"),

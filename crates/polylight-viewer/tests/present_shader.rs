@@ -1,8 +1,8 @@
 //! `shaders/present.wgsl` through naga as wgpu compiles it: parsed, validated, its pipeline
 //! constants resolved for every pipeline the presenter builds (three modes, with and without
-//! the OETF), and translated to SPIR-V; and its uniform laid out as `PresentParams`.
+//! the OETF), and translated to SPIR-V; and its uniform laid out as `PresentUniform`.
 
-use polylight_viewer::present::PresentParams;
+use polylight_viewer::present::PresentUniform;
 
 const PRESENT_WGSL: &str = include_str!("../shaders/present.wgsl");
 
@@ -32,14 +32,12 @@ fn params_match_the_shader_uniform() {
     let module = naga::front::wgsl::parse_str(PRESENT_WGSL).expect("present.wgsl parses");
     let ty = module.types.iter().find(|(_, t)| t.name.as_deref() == Some("Params")).expect("struct Params").1;
     let naga::TypeInner::Struct { members, span } = &ty.inner else { panic!("Params is not a struct") };
-    assert_eq!(*span as usize, size_of::<PresentParams>(), "Params size");
+    assert_eq!(*span as usize, size_of::<PresentUniform>(), "Params size");
     let offsets: Vec<(String, u32)> = members.iter().map(|m| (m.name.clone().unwrap_or_default(), m.offset)).collect();
     let host = [
-        ("mode", std::mem::offset_of!(PresentParams, mode)),
-        ("apply_oetf", std::mem::offset_of!(PresentParams, apply_oetf)),
-        ("exposure", std::mem::offset_of!(PresentParams, exposure)),
-        ("heat_max", std::mem::offset_of!(PresentParams, heat_max)),
-        ("eps", std::mem::offset_of!(PresentParams, eps)),
+        ("exposure", std::mem::offset_of!(PresentUniform, exposure)),
+        ("heat_max", std::mem::offset_of!(PresentUniform, heat_max)),
+        ("eps", std::mem::offset_of!(PresentUniform, eps)),
     ];
     for (name, offset) in host {
         let wgsl = offsets.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("no field {name} in Params"));

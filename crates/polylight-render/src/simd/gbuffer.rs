@@ -49,7 +49,7 @@ impl GBuffer {
     }
 
     /// Writes pixel `i` (below the length given to [`Self::reset`]): a hit seen from `eye`, or a
-    /// miss; what [`Self::push`] appends.
+    /// miss.
     #[inline(always)]
     pub fn set(&mut self, i: usize, hit: Option<&Hit>, eye: DVec3) {
         let Some(hit) = hit else {
@@ -68,42 +68,15 @@ impl GBuffer {
         self.material[i] = hit.material as u32;
     }
 
-    /// Appends a pixel: a hit seen from `eye`, or a miss.
-    pub fn push(&mut self, hit: Option<&Hit>, eye: DVec3) {
-        match hit {
-            Some(hit) => self.push_raw((hit.position - eye).to_array(), hit.normal.to_array(), hit.material as u32),
-            None => self.push_raw([0.0; 3], [0.0, 0.0, 1.0], MISS),
-        }
-    }
-
-    /// Appends a pixel from eye-relative position, unit normal and material (or [`MISS`]).
-    pub fn push_raw(&mut self, position: [f64; 3], normal: [f64; 3], material: u32) {
-        for (k, (p, n)) in position.iter().zip(normal).enumerate() {
-            self.position[k].push(*p as f32);
-            self.normal[k].push(n as f32);
-        }
-        self.material.push(material);
-        self.len += 1;
-    }
-
-    /// Pixels pushed (without the padding).
+    /// Pixels held (without the padding).
     #[must_use]
     pub fn len(&self) -> usize {
         self.len
     }
 
-    /// True when no pixel was pushed.
+    /// True when the buffer holds no pixel.
     #[must_use]
     pub fn is_empty(&self) -> bool {
         self.len == 0
-    }
-
-    /// Pads with misses to a multiple of 8 lanes: the kernel reads whole chunks.
-    pub fn pad(&mut self) {
-        let len = self.len;
-        while !self.material.len().is_multiple_of(8) {
-            self.push_raw([0.0; 3], [0.0, 0.0, 1.0], MISS);
-        }
-        self.len = len;
     }
 }
