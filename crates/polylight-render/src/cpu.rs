@@ -116,8 +116,10 @@ fn render(scene: &Scene, width: u32, height: u32, cache: Option<&mut VisibilityC
                 .sum()
         }
         Some(cache) => {
-            let fresh = cache.prepare(scene, width, height, scalar_only).then(cast);
-            rows.zip(cache.rows.par_iter_mut())
+            let stale = cache.prepare(scene, width, height, scalar_only);
+            let fresh = stale.is_some().then(cast);
+            let non_finite = rows
+                .zip(cache.rows.par_iter_mut())
                 .enumerate()
                 .map_init(
                     || (RowScratch::default(), OtherLights::default()),
@@ -138,7 +140,11 @@ fn render(scene: &Scene, width: u32, height: u32, cache: Option<&mut VisibilityC
                         shading.row(&cached.gbuffer, &cached.hits, other, row)
                     },
                 )
-                .sum()
+                .sum();
+            if let Some(view) = stale {
+                cache.commit(view);
+            }
+            non_finite
         }
     };
     CpuRender { image, non_finite_pixels }

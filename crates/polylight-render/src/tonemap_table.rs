@@ -11,8 +11,9 @@
 
 use crate::image_out::{aces_fitted, srgb_oetf};
 
-/// Bucket index = `bits >> SHIFT`: 8 mantissa bits, so a bucket spans 0.4 % of its value;
-/// the closest thresholds (the brightest codes) are about 0.5 % apart.
+/// Bucket index = `bits >> SHIFT`: 8 mantissa bits, so a bucket spans 0.4 % of its value,
+/// less than the closest two thresholds (1.4 % apart at 0 EV), and one comparison usually
+/// finishes the lookup.
 const SHIFT: u32 = 15;
 /// The bit pattern of `f32::INFINITY`: every positive finite f32 is below it.
 const INFINITY_BITS: u32 = 0x7f80_0000;

@@ -15,14 +15,15 @@ pub struct VisibilityCache {
     reused: bool,
 }
 
-/// Everything primary visibility depends on: the camera, the geometry and the image size.
-/// Whether the f64 hits were kept (the shape lights and textured quads shade from them).
-#[derive(Debug, PartialEq)]
-struct CachedView {
+/// Everything primary visibility depends on: the camera (but its exposure), the geometry and
+/// the image size.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct CachedView {
     camera: Camera,
     objects: Vec<Object>,
     meshes: Vec<TriangleMesh>,
     size: (u32, u32),
+    /// Whether the f64 hits were kept (the shape lights and textured quads shade from them).
     with_hits: bool,
 }
 
@@ -34,6 +35,11 @@ pub(crate) struct CachedRow {
     pub(crate) hits: Vec<Option<Hit>>,
 }
 
+/// The camera as visibility sees it: the exposure only scales the picture.
+fn rays_of(camera: &Camera) -> Camera {
+    Camera { exposure_ev: 0.0, ..*camera }
+}
+
 impl VisibilityCache {
     /// An empty cache: the first render through it casts every ray.
     #[must_use]
@@ -41,11 +47,10 @@ impl VisibilityCache {
         Self::default()
     }
 
-    /// Forgets the stored view, so the next render casts every ray (a benchmark of whole
-    /// frames, or memory to give back).
+    /// Forgets the stored view and its memory, so the next render casts every ray (a
+    /// benchmark of whole frames, or a viewer that stops shading on the CPU).
     pub fn clear(&mut self) {
-        self.view = None;
-        self.rows = Vec::new();
+        *self = Self::default();
     }
 
     /// Whether the last render through the cache reused its rows.
@@ -54,29 +59,34 @@ impl VisibilityCache {
         self.reused
     }
 
-    /// Makes the rows hold `scene`'s view at `width x height` (with the hits when `with_hits`):
-    /// true when they must be cast afresh (the rows are then sized, one per image row), false
-    /// when the stored ones show it already.
-    pub(crate) fn prepare(&mut self, scene: &Scene, width: u32, height: u32, with_hits: bool) -> bool {
+    /// Whether the rows show `scene`'s view at `width x height` (with the hits when
+    /// `with_hits`). If not, the view is forgotten (a render that stops half-way leaves no
+    /// stale rows behind), the rows are sized one per image row, and the view to
+    /// [`Self::commit`] once they are cast is returned.
+    pub(crate) fn prepare(&mut self, scene: &Scene, width: u32, height: u32, with_hits: bool) -> Option<CachedView> {
+        let camera = rays_of(&scene.camera);
         let holds = self.view.as_ref().is_some_and(|v| {
             v.size == (width, height)
                 && (v.with_hits || !with_hits)
-                && v.camera == scene.camera
+                && v.camera == camera
                 && v.objects == scene.objects
                 && v.meshes == scene.meshes
         });
         self.reused = holds;
         if holds {
-            return false;
+            return None;
         }
-        self.view = Some(CachedView {
-            camera: scene.camera,
-            objects: scene.objects.clone(),
-            meshes: scene.meshes.clone(),
-            size: (width, height),
-            with_hits,
-        });
+        // The old view's vectors are reused for the new one's copy.
+        let (mut objects, mut meshes) = self.view.take().map(|v| (v.objects, v.meshes)).unwrap_or_default();
+        objects.clone_from(&scene.objects);
+        meshes.clone_from(&scene.meshes);
+        let view = CachedView { camera, objects, meshes, size: (width, height), with_hits };
         self.rows.resize_with(height as usize, CachedRow::default);
-        true
+        Some(view)
+    }
+
+    /// Records that the rows now show `view` (from [`Self::prepare`]).
+    pub(crate) fn commit(&mut self, view: CachedView) {
+        self.view = Some(view);
     }
 }

@@ -36,6 +36,8 @@ fn light_and_material_edits_reuse_visibility_and_view_edits_recast() {
         scene.materials[0].roughness = 0.81;
         scene.materials[0].base_color = DVec3::new(0.9, 0.1, 0.1);
         check(&mut cache, &scene, SIZE, true, &format!("{name}: lights and a material edited"));
+        scene.camera.exposure_ev += 1.5;
+        check(&mut cache, &scene, SIZE, true, &format!("{name}: exposure changed"));
         // What visibility depends on: cast again.
         scene.camera.position += DVec3::new(0.05, 0.02, 0.0);
         check(&mut cache, &scene, SIZE, false, &format!("{name}: camera moved"));

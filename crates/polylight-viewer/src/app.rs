@@ -375,6 +375,7 @@ impl App {
         }
         self.stats.ltc_on = "the GPU";
         self.ltc_upload_pending = false;
+        self.visibility.clear();
         let gpu = self.gpu.as_ref().ok_or_else(|| ViewerError::Start("no renderer".into()))?;
         let gfx = self.gfx.as_mut().ok_or_else(|| ViewerError::Start("no window".into()))?;
         let err = |e: polylight_gpu::GpuError| ViewerError::Start(e.to_string());
@@ -667,6 +668,12 @@ impl App {
             b.ltc += Duration::from_secs_f64(self.stats.ltc_ms / 1000.0);
             b.left -= 1;
             if b.left == 0 {
+                // An odd count of moves leaves the light one step away: take it back.
+                if let Some(step) = b.drag.filter(|_| b.frames % 2 == 1) {
+                    self.session
+                        .apply(&Action::MoveLight(step))
+                        .map_err(|e| ViewerError::Script(format!("bench-drag: {e}")))?;
+                }
                 let n = f64::from(b.frames);
                 println!(
                     "polylight view: {} {} frames at {w}x{h}: {:.2} ms/frame ({:.1} fps), LTC render {:.2} ms/frame on {}, shown by {}, adapter {}",

@@ -75,9 +75,12 @@ impl FinishedFrame {
         self.key == Some((image_id, exposure_ev.to_bits(), width, height))
     }
 
-    /// Copies the bytes into `target`, a window texture of their size.
+    /// Copies the bytes into `target`, a window texture of their size (nothing for another size).
     pub fn write(&self, queue: &wgpu::Queue, target: &wgpu::Texture) {
         let Some((_, _, width, height)) = self.key else { return };
+        if (target.width(), target.height()) != (width, height) {
+            return;
+        }
         queue.write_texture(
             target.as_image_copy(),
             bytemuck::cast_slice(&self.texels),
