@@ -4,9 +4,10 @@
 //! - The CPU renderer ([`render_cpu`], [`cpu`]): pinhole primary rays ([`camera_ray`]) cast
 //!   against the analytic primitives and glTF meshes ([`intersect`], a BVH for the meshes),
 //!   every light shaded at the hit point by LTC (specular + diffuse, no shadows), rows in
-//!   parallel; output linear HDR ([`HdrImage`]).
+//!   parallel; output linear HDR ([`HdrImage`]). [`render_cpu_reusing`] keeps the primary
+//!   visibility in a [`VisibilityCache`] and reshades it while only lights and materials change.
 //! - Image files ([`image_out`]): EXR (linear f32) or PNG (exposure, ACES fitted tonemap,
-//!   sRGB), by extension.
+//!   sRGB), by extension; the PNG bytes from a per-exposure table ([`tonemap_table`]).
 //! - Reading images ([`image_in`]): PNG (sRGB) or EXR (linear, optional variance) into linear
 //!   RGB, for light textures and `polylight compare`.
 //!

@@ -22,7 +22,7 @@ use polylight::polygon::MAX_VERTICES;
 /// Shades the pixels of `gbuffer` into `out` with the lane type `L` (radiance toward the eye,
 /// linear RGB; misses and views at or below the horizon are black, as in `cpu::shade_point`).
 /// Non-finite results are written as 0 and counted; returns the count. `out` holds at least
-/// `gbuffer.len()` pixels; `gbuffer` must be padded ([`GBuffer::pad`]). Inlined so that the
+/// `gbuffer.len()` pixels; `gbuffer` is padded to whole chunks ([`GBuffer::reset`]). Inlined so that the
 /// caller's target features apply (the AVX2 path of [`super::dispatch`]).
 #[inline(always)]
 pub fn shade_gbuffer_lanes<L: Lane>(
