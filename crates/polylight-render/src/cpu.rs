@@ -85,13 +85,13 @@ fn render(scene: &Scene, width: u32, height: u32, cache: Option<&mut VisibilityC
     let shading =
         RowShading { tables: &tables, lights: &lights, others: &others, scalar_only: has_scalar_only_lights(scene) };
     let (eye, scalar_only) = (scene.camera.position, shading.scalar_only);
-    let cast = || (SceneGeometry::new(scene), RayRows::new(CameraRays::new(&scene.camera, width, height)));
     let mut image = HdrImage::black(width, height);
     let row_len = width.max(1) as usize;
     let rows = image.pixels.par_chunks_mut(row_len);
     let non_finite_pixels = match cache {
         None => {
-            let (geometry, rays) = cast();
+            let geometry = SceneGeometry::new(scene);
+            let rays = RayRows::new(CameraRays::new(&scene.camera, width, height));
             rows.enumerate()
                 .map_init(
                     || {
@@ -117,14 +117,17 @@ fn render(scene: &Scene, width: u32, height: u32, cache: Option<&mut VisibilityC
         }
         Some(cache) => {
             let stale = cache.prepare(scene, width, height, scalar_only);
-            let fresh = stale.is_some().then(cast);
+            let rays = stale.is_some().then(|| RayRows::new(CameraRays::new(&scene.camera, width, height)));
+            let VisibilityCache { geometry, rows: cached_rows, .. } = &mut *cache;
+            let geometry = geometry.as_ref().map(|g| &g.geometry);
+            let fresh = geometry.zip(rays.as_ref());
             let non_finite = rows
-                .zip(cache.rows.par_iter_mut())
+                .zip(cached_rows.par_iter_mut())
                 .enumerate()
                 .map_init(
                     || (RowScratch::default(), OtherLights::default()),
                     |(scratch, other), (y, (row, cached))| {
-                        if let Some((geometry, rays)) = &fresh {
+                        if let Some((geometry, rays)) = fresh {
                             let keep = scalar_only.then_some(&mut cached.hits);
                             let buffers = (&mut cached.gbuffer, &mut *scratch);
                             crate::simd::dispatch::visibility_row(

@@ -1,27 +1,45 @@
-//! [`VisibilityCache`]: primary visibility kept between CPU renders of one view, so that an
-//! edit of lights or materials reshades the stored hits instead of casting every ray again
-//! (about a third of a default-scene frame; [`crate::cpu::render_cpu_reusing`]).
+//! [`VisibilityCache`]: primary visibility kept between CPU renders, so that an edit of lights
+//! or materials reshades the stored hits instead of casting every ray again (about a third of
+//! a default-scene frame), and a camera move casts its rays without rebuilding the mesh BVH
+//! ([`crate::cpu::render_cpu_reusing`]).
 
 use crate::Scene;
-use crate::intersect::Hit;
+use crate::intersect::{Hit, SceneGeometry};
 use crate::scene::{Camera, Object, TriangleMesh};
 use crate::simd::GBuffer;
 
-/// The G-buffer rows of the last view rendered through it, and what they were cast for.
-#[derive(Debug, Default)]
+/// The prepared geometry and G-buffer rows of the last view rendered through it, and what
+/// they were made for.
+#[derive(Default)]
 pub struct VisibilityCache {
+    pub(crate) geometry: Option<CachedGeometry>,
     view: Option<CachedView>,
     pub(crate) rows: Vec<CachedRow>,
     reused: bool,
 }
 
-/// Everything primary visibility depends on: the camera (but its exposure), the geometry and
-/// the image size.
+impl std::fmt::Debug for VisibilityCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("VisibilityCache")
+            .field("view", &self.view)
+            .field("rows", &self.rows.len())
+            .field("reused", &self.reused)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The objects and meshes, and the ray-casting structures built from them.
+pub(crate) struct CachedGeometry {
+    objects: Vec<Object>,
+    meshes: Vec<TriangleMesh>,
+    pub(crate) geometry: SceneGeometry,
+}
+
+/// What the rows were cast for besides the geometry: the camera (but its exposure) and the
+/// image size.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct CachedView {
     camera: Camera,
-    objects: Vec<Object>,
-    meshes: Vec<TriangleMesh>,
     size: (u32, u32),
     /// Whether the f64 hits were kept (the shape lights and textured quads shade from them).
     with_hits: bool,
@@ -41,14 +59,14 @@ fn rays_of(camera: &Camera) -> Camera {
 }
 
 impl VisibilityCache {
-    /// An empty cache: the first render through it casts every ray.
+    /// An empty cache: the first render through it builds the geometry and casts every ray.
     #[must_use]
     pub fn new() -> Self {
         Self::default()
     }
 
-    /// Forgets the stored view and its memory, so the next render casts every ray (a
-    /// benchmark of whole frames, or a viewer that stops shading on the CPU).
+    /// Forgets everything and its memory, so the next render starts afresh (a benchmark of
+    /// whole frames, or a viewer that stops shading on the CPU).
     pub fn clear(&mut self) {
         *self = Self::default();
     }
@@ -61,26 +79,30 @@ impl VisibilityCache {
 
     /// Whether the rows show `scene`'s view at `width x height` (with the hits when
     /// `with_hits`). If not, the view is forgotten (a render that stops half-way leaves no
-    /// stale rows behind), the rows are sized one per image row, and the view to
+    /// stale rows behind), the geometry is rebuilt unless the objects and meshes are those it
+    /// was built from, the rows are sized one per image row, and the view to
     /// [`Self::commit`] once they are cast is returned.
     pub(crate) fn prepare(&mut self, scene: &Scene, width: u32, height: u32, with_hits: bool) -> Option<CachedView> {
-        let camera = rays_of(&scene.camera);
-        let holds = self.view.as_ref().is_some_and(|v| {
-            v.size == (width, height)
-                && (v.with_hits || !with_hits)
-                && v.camera == camera
-                && v.objects == scene.objects
-                && v.meshes == scene.meshes
-        });
+        let same_geometry =
+            self.geometry.as_ref().is_some_and(|g| g.objects == scene.objects && g.meshes == scene.meshes);
+        let view = CachedView { camera: rays_of(&scene.camera), size: (width, height), with_hits };
+        let holds = same_geometry
+            && self
+                .view
+                .as_ref()
+                .is_some_and(|v| v.size == view.size && v.camera == view.camera && (v.with_hits || !with_hits));
         self.reused = holds;
         if holds {
             return None;
         }
-        // The old view's vectors are reused for the new one's copy.
-        let (mut objects, mut meshes) = self.view.take().map(|v| (v.objects, v.meshes)).unwrap_or_default();
-        objects.clone_from(&scene.objects);
-        meshes.clone_from(&scene.meshes);
-        let view = CachedView { camera, objects, meshes, size: (width, height), with_hits };
+        self.view = None;
+        if !same_geometry {
+            // The old copy's vectors are reused for the new one.
+            let (mut objects, mut meshes) = self.geometry.take().map(|g| (g.objects, g.meshes)).unwrap_or_default();
+            objects.clone_from(&scene.objects);
+            meshes.clone_from(&scene.meshes);
+            self.geometry = Some(CachedGeometry { objects, meshes, geometry: SceneGeometry::new(scene) });
+        }
         self.rows.resize_with(height as usize, CachedRow::default);
         Some(view)
     }

@@ -1,5 +1,6 @@
-//! `render_cpu_reusing`: stored visibility is reshaded only while it shows the view, and the
-//! image is always `render_cpu`'s, bit for bit.
+//! `render_cpu_reusing`: stored visibility is reshaded only while it shows the view, the
+//! geometry kept only while the objects and meshes are those it was built from, and the image
+//! is always `render_cpu`'s, bit for bit.
 
 use glam::DVec3;
 use polylight_render::{Scene, VisibilityCache, render_cpu, render_cpu_reusing};
@@ -45,6 +46,11 @@ fn light_and_material_edits_reuse_visibility_and_view_edits_recast() {
         scene.objects[0].material = other;
         check(&mut cache, &scene, SIZE, false, &format!("{name}: an object's material swapped"));
         check(&mut cache, &scene, (SIZE.0 + 8, SIZE.1), false, &format!("{name}: resized"));
+        if let Some(mesh) = scene.meshes.first_mut() {
+            // Every vertex of the first mesh moved: its BVH must be built again.
+            mesh.positions.iter_mut().for_each(|p| *p *= 1.3);
+            check(&mut cache, &scene, (SIZE.0 + 8, SIZE.1), false, &format!("{name}: a mesh grew"));
+        }
         cache.clear();
         check(&mut cache, &scene, (SIZE.0 + 8, SIZE.1), false, &format!("{name}: cleared"));
     }
