@@ -12,7 +12,7 @@ pub const ORBIT_RADIANS_PER_PIXEL: f64 = 0.005;
 pub const ZOOM_PER_STEP: f64 = 0.1;
 /// The pitch limit away from the up axis (radians): keeps `up` and the view direction from
 /// becoming parallel, which the scene format forbids.
-const POLE_MARGIN: f64 = 0.02;
+pub const POLE_MARGIN: f64 = 0.02;
 /// Closest the eye may come to `look_at`, relative to the current distance scale of 1 m.
 const MIN_DISTANCE: f64 = 1e-3;
 

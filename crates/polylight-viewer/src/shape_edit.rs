@@ -12,7 +12,7 @@ use polylight_render::ShapeLight;
 
 /// Relative tolerance for "this ellipse is a disk" (equal, orthogonal semi-axes): rounding of
 /// `any_orthonormal_vector` and of a rotation stays far below it.
-const DISK_TOLERANCE: f64 = 1e-9;
+pub const DISK_TOLERANCE: f64 = 1e-9;
 
 fn refused(e: ShapeError) -> EditError {
     EditError::Value(format!("the edited shape is not valid: {e}"))
