@@ -11,6 +11,7 @@ use crate::error::ViewerError;
 use crate::finished_frame::FinishedFrame;
 use crate::panel::{self, PanelState, Request, Stats};
 use crate::present::{PresentParams, PresentUniform, Presenter};
+use crate::readback::ChannelOrder;
 use crate::reference_worker::ReferenceWorker;
 use crate::scene_toml;
 use crate::script::Step;
@@ -57,6 +58,13 @@ struct Bench {
     frames: u32,
     total: Duration,
     ltc: Duration,
+}
+
+impl Bench {
+    /// `frames` frames to time, moving the selected light by `drag` (then back) each one.
+    fn new(frames: u32, drag: Option<DVec3>) -> Self {
+        Self { drag, left: frames, frames: 0, total: Duration::ZERO, ltc: Duration::ZERO }
+    }
 }
 
 /// The viewer application.
@@ -539,13 +547,11 @@ impl App {
                     println!("polylight view: saved {}", p.display());
                 }
                 Step::Bench(n) => {
-                    self.bench =
-                        Some(Bench { drag: None, left: n, frames: 0, total: Duration::ZERO, ltc: Duration::ZERO });
+                    self.bench = Some(Bench::new(n, None));
                     return Ok(true);
                 }
                 Step::BenchDrag(n) => {
-                    let drag = Some(DVec3::new(0.02, 0.0, 0.0));
-                    self.bench = Some(Bench { drag, left: n, frames: 0, total: Duration::ZERO, ltc: Duration::ZERO });
+                    self.bench = Some(Bench::new(n, Some(DVec3::new(0.02, 0.0, 0.0))));
                     return Ok(true);
                 }
                 Step::Quit => return Ok(false),
@@ -837,17 +843,14 @@ fn gfx_redraw(gfx: &Option<Gfx>) {
 
 /// Saves `texture`, the window's frame about to be presented, as a PNG.
 fn save_window_shot(gfx: &Gfx, texture: &wgpu::Texture, path: &Path) -> Result<(), String> {
-    use wgpu::TextureFormat as F;
     if !gfx.config.usage.contains(wgpu::TextureUsages::COPY_SRC) {
         return Err("window-shot: this window's surface cannot be read back (no COPY_SRC)".into());
     }
-    let bgra = match gfx.config.format {
-        F::Rgba8Unorm | F::Rgba8UnormSrgb => false,
-        F::Bgra8Unorm | F::Bgra8UnormSrgb => true,
-        other => return Err(format!("window-shot reads 8-bit RGBA/BGRA windows, not {other:?}")),
-    };
+    let format = gfx.config.format;
+    let order =
+        ChannelOrder::of(format).ok_or_else(|| format!("window-shot reads 8-bit RGBA/BGRA windows, not {format:?}"))?;
     let encoder = gfx.device.create_command_encoder(&Default::default());
-    let (w, h, rgb) = crate::readback::read_rgb8(&gfx.device, &gfx.queue, encoder, texture, bgra)?;
+    let (w, h, rgb) = crate::readback::read_rgb8(&gfx.device, &gfx.queue, encoder, texture, order)?;
     image::save_buffer_with_format(path, &rgb, w, h, image::ColorType::Rgb8, image::ImageFormat::Png)
         .map_err(|e| format!("writing {}: {e}", path.display()))
 }

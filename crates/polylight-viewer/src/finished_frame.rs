@@ -5,16 +5,10 @@
 //! already holds the CPU renderer's image, and a `polylight_render::tonemap_table::TonemapTable`
 //! encodes it without a division or a `pow` per channel, into the PNG writer's bytes.
 
+use crate::readback::ChannelOrder;
 use polylight_render::HdrImage;
 use polylight_render::tonemap_table::TonemapTable;
 use rayon::prelude::*;
-
-/// Byte order of a window texture we can write into.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum ChannelOrder {
-    Rgba,
-    Bgra,
-}
 
 /// What the bytes show: the caller's number for the image, `exposure_ev`'s bits, and the size.
 type FinishedKey = (u64, u64, u32, u32);
@@ -37,11 +31,8 @@ impl FinishedFrame {
     /// cannot take our bytes (not 8-bit RGBA or BGRA with a linear store, or no copies into it).
     #[must_use]
     pub fn for_window(format: wgpu::TextureFormat, usages: wgpu::TextureUsages) -> Option<Self> {
-        let order = match format {
-            wgpu::TextureFormat::Rgba8Unorm => ChannelOrder::Rgba,
-            wgpu::TextureFormat::Bgra8Unorm => ChannelOrder::Bgra,
-            _ => return None,
-        };
+        // An sRGB format would encode our already encoded bytes again.
+        let order = ChannelOrder::of(format).filter(|_| !format.is_srgb())?;
         usages.contains(Self::USAGE).then_some(Self { order, key: None, table: None, texels: Vec::new() })
     }
 
@@ -60,11 +51,7 @@ impl FinishedFrame {
         let order = self.order;
         self.texels.resize(image.pixels.len(), [0; 4]);
         self.texels.par_iter_mut().zip(&image.pixels).for_each(|(t, &p)| {
-            let [r, g, b] = table.pixel(p);
-            *t = match order {
-                ChannelOrder::Rgba => [r, g, b, 255],
-                ChannelOrder::Bgra => [b, g, r, 255],
-            };
+            *t = order.texel(table.pixel(p));
         });
         self.key = Some(key);
     }
@@ -93,14 +80,7 @@ impl FinishedFrame {
     #[must_use]
     pub fn rgb(&self) -> Option<(u32, u32, Vec<u8>)> {
         let (_, _, width, height) = self.key?;
-        let rgb = self
-            .texels
-            .iter()
-            .flat_map(|&[a, g, b, _]| match self.order {
-                ChannelOrder::Rgba => [a, g, b],
-                ChannelOrder::Bgra => [b, g, a],
-            })
-            .collect();
+        let rgb = self.texels.iter().flat_map(|&t| self.order.rgb(t)).collect();
         Some((width, height, rgb))
     }
 }

@@ -273,7 +273,7 @@ impl Presenter {
         });
         let mut encoder = device.create_command_encoder(&Default::default());
         self.encode(device, queue, &mut encoder, &target.create_view(&Default::default()), SHOT_FORMAT, params);
-        crate::readback::read_rgb8(device, queue, encoder, &target, false)
+        crate::readback::read_rgb8(device, queue, encoder, &target, crate::readback::ChannelOrder::Rgba)
     }
 }
 

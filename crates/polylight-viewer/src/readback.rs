@@ -1,14 +1,55 @@
 //! Reading an 8-bit, four-channel texture back to the host as RGB bytes: the screenshots of
-//! the view ([`crate::present`]) and of the window as presented.
+//! the view ([`crate::present`]) and of the window as presented; [`ChannelOrder`], the byte
+//! order of such textures, also for the bytes written into them ([`crate::finished_frame`]).
 
-/// Submits `encoder` with a copy of `texture` (8-bit RGBA, or BGRA when `bgra`) appended,
+/// The byte order of an 8-bit, four-channel texture.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ChannelOrder {
+    /// Red, green, blue, alpha.
+    Rgba,
+    /// Blue, green, red, alpha.
+    Bgra,
+}
+
+impl ChannelOrder {
+    /// The order of `format`, for the 8-bit RGBA and BGRA formats (sRGB-encoded or not).
+    #[must_use]
+    pub fn of(format: wgpu::TextureFormat) -> Option<Self> {
+        use wgpu::TextureFormat as F;
+        match format {
+            F::Rgba8Unorm | F::Rgba8UnormSrgb => Some(Self::Rgba),
+            F::Bgra8Unorm | F::Bgra8UnormSrgb => Some(Self::Bgra),
+            _ => None,
+        }
+    }
+
+    /// The texel of an RGB pixel, alpha 255.
+    #[must_use]
+    pub fn texel(self, [r, g, b]: [u8; 3]) -> [u8; 4] {
+        match self {
+            Self::Rgba => [r, g, b, 255],
+            Self::Bgra => [b, g, r, 255],
+        }
+    }
+
+    /// The RGB of a texel.
+    #[must_use]
+    pub fn rgb(self, texel: [u8; 4]) -> [u8; 3] {
+        match self {
+            Self::Rgba => [texel[0], texel[1], texel[2]],
+            Self::Bgra => [texel[2], texel[1], texel[0]],
+        }
+    }
+}
+
+/// Submits `encoder` with a copy of `texture` (8-bit, four channels in `order`) appended,
 /// waits for it, and returns width, height and RGB rows from the top (a PNG's bytes).
 pub fn read_rgb8(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     mut encoder: wgpu::CommandEncoder,
     texture: &wgpu::Texture,
-    bgra: bool,
+    order: ChannelOrder,
 ) -> Result<(u32, u32, Vec<u8>), String> {
     let (width, height) = (texture.width(), texture.height());
     let row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
@@ -40,7 +81,7 @@ pub fn read_rgb8(
     for y in 0..height as usize {
         let start = y * row as usize;
         for px in mapped[start..start + width as usize * 4].chunks_exact(4) {
-            rgb.extend_from_slice(&if bgra { [px[2], px[1], px[0]] } else { [px[0], px[1], px[2]] });
+            rgb.extend_from_slice(&order.rgb([px[0], px[1], px[2], px[3]]));
         }
     }
     drop(mapped);
