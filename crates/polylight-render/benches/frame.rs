@@ -11,7 +11,9 @@
 //! - `visibility_1080p/default`: primary visibility alone (the G-buffer of the default scene).
 //! - `render_cpu_1080p/default`: the whole `render_cpu` of the default scene (4 lights);
 //!   `default_rays_reused`: `render_cpu_reusing` of the same frame with its visibility kept
-//!   (a light or material edit in the viewer), for their ratio.
+//!   (a light or material edit in the viewer), for their ratio; `default_image_recycled`: the
+//!   whole frame again (geometry and rays forgotten each time) written into the last frame's
+//!   image (`VisibilityCache::recycle`) instead of a new zeroed one.
 //! - `render_270p/{simd,scalar}`: `render_cpu` and the scalar f64 `render_cpu_scalar` of the
 //!   default scene at 480x270, for their ratio.
 //! - `render_cpu_1080p_one_light/*`: the whole `render_cpu` frame of the floor lit by one light
@@ -185,6 +187,14 @@ fn bench(c: &mut Criterion) {
     let mut cache = VisibilityCache::new();
     group.bench_function("default_rays_reused", |b| {
         b.iter(|| black_box(render_cpu_reusing(&scene, W, H, &mut cache)));
+    });
+    let mut cache = VisibilityCache::new();
+    group.bench_function("default_image_recycled", |b| {
+        b.iter(|| {
+            cache.forget();
+            let render = render_cpu_reusing(&scene, W, H, &mut cache);
+            cache.recycle(black_box(render).image);
+        });
     });
     group.finish();
 

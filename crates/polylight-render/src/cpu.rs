@@ -63,7 +63,9 @@ pub fn render_cpu(scene: &Scene, width: u32, height: u32) -> CpuRender {
 
 /// [`render_cpu`] that keeps the G-buffer rows in `cache` and shades the stored ones again
 /// while the camera, the objects, the meshes and the size are those they were cast for (an
-/// edit of lights or materials only). The same image as [`render_cpu`], bit for bit.
+/// edit of lights or materials only), and writes into an image handed back by
+/// [`VisibilityCache::recycle`] when it has this size. The same image as [`render_cpu`], bit
+/// for bit.
 #[must_use]
 pub fn render_cpu_reusing(scene: &Scene, width: u32, height: u32, cache: &mut VisibilityCache) -> CpuRender {
     render(scene, width, height, Some(cache))
@@ -85,7 +87,10 @@ fn render(scene: &Scene, width: u32, height: u32, cache: Option<&mut VisibilityC
     let shading =
         RowShading { tables: &tables, lights: &lights, others: &others, scalar_only: has_scalar_only_lights(scene) };
     let (eye, scalar_only) = (scene.camera.position, shading.scalar_only);
-    let mut image = HdrImage::black(width, height);
+    let mut cache = cache;
+    // Every pixel is written below (each row is shaded whole), so a recycled image serves.
+    let spare = cache.as_mut().and_then(|c| c.take_spare(width, height));
+    let mut image = spare.unwrap_or_else(|| HdrImage::black(width, height));
     let row_len = width.max(1) as usize;
     let rows = image.pixels.par_chunks_mut(row_len);
     let non_finite_pixels = match cache {

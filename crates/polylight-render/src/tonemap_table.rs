@@ -7,7 +7,8 @@
 //! bisection on the formula itself). Positive finite f32 values order like their bit patterns;
 //! the top bits (`bits >> SHIFT`, buckets 2^-8 wide relative to the value) index the byte at
 //! each bucket's start, and comparing with the next thresholds finishes the lookup (almost
-//! always none or one). Zero, negative, infinite and NaN inputs take the formula.
+//! always none or one). Zero is the first bucket's start (a miss, the commonest value of all,
+//! costs a lookup, not the formula); negative, infinite and NaN inputs take the formula.
 
 use crate::image_out::{aces_fitted, srgb_oetf};
 
@@ -64,8 +65,8 @@ impl TonemapTable {
     pub fn byte(&self, x: f32) -> u8 {
         let bits = x.to_bits();
         // Negative values carry the sign bit, so they fail this test along with NaN and
-        // infinity; zero fails the other half.
-        if bits == 0 || bits >= INFINITY_BITS {
+        // infinity. +0 passes: bucket 0 starts at it and holds its byte.
+        if bits >= INFINITY_BITS {
             return tonemap_byte_exact(x, self.exposure);
         }
         let mut code = usize::from(self.bucket_code[(bits >> SHIFT) as usize]);
@@ -81,7 +82,7 @@ impl TonemapTable {
     #[inline]
     #[must_use]
     pub fn pixel(&self, rgb: [f32; 3]) -> [u8; 3] {
-        rgb.map(|x| self.byte(x))
+        [self.byte(rgb[0]), self.byte(rgb[1]), self.byte(rgb[2])]
     }
 }
 
@@ -122,7 +123,8 @@ mod tests {
             for &t in table.first[1..256].iter().filter(|&&t| t != u32::MAX) {
                 (t - 3..=t + 3).for_each(check);
             }
-            // Every bucket's start and end, and a sweep of all positive finite values.
+            // Zero, every bucket's start and end, and a sweep of all positive finite values.
+            check(0);
             for b in 1..INFINITY_BITS >> SHIFT {
                 check(b << SHIFT);
                 check((b << SHIFT) - 1);
@@ -132,7 +134,7 @@ mod tests {
     }
 
     #[test]
-    fn special_values_take_the_formula() {
+    fn special_values_give_the_formulas_bytes() {
         let table = TonemapTable::new(0.0);
         for x in [0.0, -0.0, -1.0, f32::MIN, f32::NAN, -f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
             assert_eq!(table.byte(x), tonemap_byte_exact(x, 1.0), "{x}");

@@ -1,12 +1,14 @@
 //! [`VisibilityCache`]: primary visibility kept between CPU renders, so that an edit of lights
 //! or materials reshades the stored hits instead of casting every ray again (about a third of
 //! a default-scene frame), and a camera move casts its rays without rebuilding the mesh BVH
-//! ([`crate::cpu::render_cpu_reusing`]).
+//! ([`crate::cpu::render_cpu_reusing`]). It also takes back the caller's last image
+//! ([`VisibilityCache::recycle`]), so a frame reuses its memory instead of allocating and
+//! zeroing a new one.
 
-use crate::Scene;
 use crate::intersect::{Hit, SceneGeometry};
 use crate::scene::{Camera, Object, TriangleMesh};
 use crate::simd::GBuffer;
+use crate::{HdrImage, Scene};
 
 /// The prepared geometry and G-buffer rows of the last view rendered through it, and what
 /// they were made for.
@@ -16,6 +18,8 @@ pub struct VisibilityCache {
     view: Option<CachedView>,
     pub(crate) rows: Vec<CachedRow>,
     reused: bool,
+    /// An image the caller gave back, for the next render of its size to write into.
+    spare: Option<HdrImage>,
 }
 
 impl std::fmt::Debug for VisibilityCache {
@@ -69,6 +73,27 @@ impl VisibilityCache {
     /// whole frames, or a viewer that stops shading on the CPU).
     pub fn clear(&mut self) {
         *self = Self::default();
+    }
+
+    /// Forgets the view and the geometry but keeps the memory (rows and any spare image): the
+    /// next render builds the geometry and casts every ray, as a first one does (a benchmark
+    /// of whole frames).
+    pub fn forget(&mut self) {
+        self.geometry = None;
+        self.view = None;
+        self.reused = false;
+    }
+
+    /// Takes back an image of an earlier render that the caller no longer needs: the next
+    /// render through the cache at its size overwrites every pixel of it instead of allocating
+    /// a new image (at 1280x720, 11 MB zeroed on one thread before the rows start).
+    pub fn recycle(&mut self, image: HdrImage) {
+        self.spare = Some(image);
+    }
+
+    /// The spare image if it is `width x height`, for a render to overwrite.
+    pub(crate) fn take_spare(&mut self, width: u32, height: u32) -> Option<HdrImage> {
+        self.spare.take().filter(|i| (i.width, i.height) == (width, height))
     }
 
     /// Whether the last render through the cache reused its rows.

@@ -14,11 +14,14 @@ fn scene(name: &str) -> Scene {
 }
 
 /// Renders `scene` through `cache`; checks the image against `render_cpu` and that the rows
-/// were reused exactly when `expect_reuse`.
+/// were reused exactly when `expect_reuse`; then gives the image back to the cache filled with
+/// NaN, so the next render must overwrite every pixel of it (or, at another size, ignore it).
 fn check(cache: &mut VisibilityCache, scene: &Scene, size: (u32, u32), expect_reuse: bool, what: &str) {
-    let got = render_cpu_reusing(scene, size.0, size.1, cache);
+    let mut got = render_cpu_reusing(scene, size.0, size.1, cache);
     assert_eq!(cache.reused(), expect_reuse, "{what}: reused {}", cache.reused());
     assert!(got == render_cpu(scene, size.0, size.1), "{what}: the image is not render_cpu's");
+    got.image.pixels.fill([f32::NAN; 3]);
+    cache.recycle(got.image);
 }
 
 #[test]
@@ -51,6 +54,8 @@ fn light_and_material_edits_reuse_visibility_and_view_edits_recast() {
             mesh.positions.iter_mut().for_each(|p| *p *= 1.3);
             check(&mut cache, &scene, (SIZE.0 + 8, SIZE.1), false, &format!("{name}: a mesh grew"));
         }
+        cache.forget();
+        check(&mut cache, &scene, (SIZE.0 + 8, SIZE.1), false, &format!("{name}: forgotten"));
         cache.clear();
         check(&mut cache, &scene, (SIZE.0 + 8, SIZE.1), false, &format!("{name}: cleared"));
     }

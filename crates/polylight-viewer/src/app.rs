@@ -366,7 +366,11 @@ impl App {
             let gfx = self.gfx.as_mut().ok_or_else(|| ViewerError::Start("no window".into()))?;
             if force {
                 // A forced re-render (`bench`) measures the whole frame, rays included.
-                self.visibility.clear();
+                self.visibility.forget();
+            }
+            // The new image is written into the old one's memory.
+            if let Some((_, old)) = self.ltc_image.take() {
+                self.visibility.recycle(old);
             }
             let render = polylight_render::render_cpu_reusing(&scene, w, h, &mut self.visibility);
             if gfx.finished.is_some() {
