@@ -5,9 +5,12 @@
 //! The pipeline is non-decreasing in the linear input `x`, so a byte is fixed by where `x` lies
 //! among the 255 thresholds `first[k]`, the smallest f32 whose byte is at least `k` (found by
 //! bisection on the formula itself). Positive finite f32 values order like their bit patterns;
-//! the top bits (`bits >> SHIFT`, buckets 2^-8 wide relative to the value) index the byte at
-//! each bucket's start, and comparing with the next thresholds finishes the lookup (almost
-//! always none or one). Zero is the first bucket's start (a miss, the commonest value of all,
+//! the top bits (`bits >> SHIFT`, buckets 2^-8 wide relative to the value) index one word per
+//! bucket: the byte at the bucket's start and where in the bucket the one threshold inside it
+//! lies, if any, so a lookup is one load and one comparison. The thresholds are at least 1.4 %
+//! apart and a bucket spans at most 0.4 %, so a bucket rarely holds two (only where the scaled
+//! thresholds fall among subnormals, at exposures beyond +100 EV); those buckets are marked and
+//! searched in `first`. Zero is the first bucket's start (a miss, the commonest value of all,
 //! costs a lookup, not the formula); negative, infinite and NaN inputs take the formula.
 
 use crate::image_out::{aces_fitted, srgb_oetf};
@@ -18,6 +21,12 @@ use crate::image_out::{aces_fitted, srgb_oetf};
 const SHIFT: u32 = 15;
 /// The bit pattern of `f32::INFINITY`: every positive finite f32 is below it.
 const INFINITY_BITS: u32 = 0x7f80_0000;
+/// The bits below the bucket index: a value's offset in its bucket.
+const OFFSET_MASK: u32 = (1 << SHIFT) - 1;
+/// A bucket word's offset field when no threshold lies in the bucket (above every offset).
+const NO_THRESHOLD: u32 = 1 << SHIFT;
+/// A bucket word's flag: more than one threshold lies in the bucket (search `first`).
+const SEARCH: u32 = 1 << 31;
 
 /// The PNG bytes of linear values at one exposure.
 #[derive(Clone, Debug)]
@@ -27,8 +36,10 @@ pub struct TonemapTable {
     /// `first[k]`: the bits of the smallest positive f32 whose byte is at least `k`
     /// (`u32::MAX` where none is, and for the guard `k = 256`); `first[0] = 0`.
     first: [u32; 257],
-    /// The byte at the start of each bucket of positive finite values.
-    bucket_code: Vec<u8>,
+    /// Per bucket of positive finite values: the byte at its start (bits 16..24), the offset
+    /// in the bucket of the threshold inside it (bits 0..16, [`NO_THRESHOLD`] for none), and
+    /// [`SEARCH`] where more than one lies inside.
+    buckets: Vec<u32>,
 }
 
 /// `round(255 srgb_oetf(aces_fitted(x 2^exposure_ev)))` by the formula, with `exposure` the
@@ -49,8 +60,8 @@ impl TonemapTable {
         for k in 1..=255u8 {
             first[usize::from(k)] = first_with_byte(k, &byte);
         }
-        let bucket_code = (0..INFINITY_BITS >> SHIFT).map(|b| byte(b << SHIFT)).collect();
-        Self { exposure_ev, exposure, first, bucket_code }
+        let buckets = (0..INFINITY_BITS >> SHIFT).map(|b| bucket_word(b, byte(b << SHIFT), &first)).collect();
+        Self { exposure_ev, exposure, first, buckets }
     }
 
     /// The exposure (EV) the table is for.
@@ -69,13 +80,16 @@ impl TonemapTable {
         if bits >= INFINITY_BITS {
             return tonemap_byte_exact(x, self.exposure);
         }
-        let mut code = usize::from(self.bucket_code[(bits >> SHIFT) as usize]);
-        // One step without a branch (the common case), then any further ones.
-        code += usize::from(bits >= self.first[code + 1]);
-        while bits >= self.first[code + 1] {
-            code += 1;
+        let word = self.buckets[(bits >> SHIFT) as usize];
+        let start = (word >> 16) as u8;
+        if word & SEARCH != 0 {
+            let mut code = usize::from(start);
+            while bits >= self.first[code + 1] {
+                code += 1;
+            }
+            return code as u8;
         }
-        code as u8
+        start + u8::from(bits & OFFSET_MASK >= word & 0xffff)
     }
 
     /// The RGB bytes of a linear RGB pixel.
@@ -84,6 +98,19 @@ impl TonemapTable {
     pub fn pixel(&self, rgb: [f32; 3]) -> [u8; 3] {
         [self.byte(rgb[0]), self.byte(rgb[1]), self.byte(rgb[2])]
     }
+}
+
+/// The word of bucket `b` whose start has byte `start` (see [`TonemapTable`]'s `buckets`).
+fn bucket_word(b: u32, start: u8, first: &[u32; 257]) -> u32 {
+    let (lo, hi) = (b << SHIFT, (b + 1) << SHIFT);
+    // Thresholds strictly inside the bucket: the start's byte already counts one at `lo`.
+    let mut inside = first[usize::from(start) + 1..256].iter().take_while(|&&t| t < hi).filter(|&&t| t > lo);
+    let offset = match (inside.next(), inside.next()) {
+        (None, _) => NO_THRESHOLD,
+        (Some(&t), None) => t & OFFSET_MASK,
+        (Some(_), Some(_)) => return u32::from(start) << 16 | SEARCH,
+    };
+    u32::from(start) << 16 | offset
 }
 
 /// The bits of the smallest positive finite f32 whose `byte` is at least `k` (k >= 1), or
@@ -133,6 +160,25 @@ mod tests {
         }
     }
 
+    /// At +140 EV the thresholds are subnormal, where a bucket spans many of them: those
+    /// buckets are searched, and still give the formula's bytes.
+    #[test]
+    fn buckets_with_several_thresholds_are_searched() {
+        let ev = 140.0;
+        let table = TonemapTable::new(ev);
+        let exposure = 2f64.powf(ev);
+        assert!(table.buckets.iter().any(|w| w & SEARCH != 0), "no searched bucket at {ev} EV");
+        let check = |bits: u32| {
+            let x = f32::from_bits(bits);
+            assert_eq!(table.byte(x), tonemap_byte_exact(x, exposure), "x = {x:e} at {ev} EV");
+        };
+        for &t in table.first[1..256].iter().filter(|&&t| t != u32::MAX) {
+            (t.saturating_sub(3)..=t + 3).for_each(check);
+        }
+        (1..INFINITY_BITS).step_by(7919).for_each(check);
+        (0..1 << 20).step_by(17).for_each(check);
+    }
+
     #[test]
     fn special_values_give_the_formulas_bytes() {
         let table = TonemapTable::new(0.0);
@@ -150,6 +196,16 @@ mod tests {
             let first = &table.first[..256];
             assert!(first.iter().all(|&t| t != u32::MAX), "{ev} EV");
             assert!(first.windows(2).all(|w| w[0] < w[1]), "{ev} EV: thresholds not increasing");
+        }
+    }
+
+    /// Between -100 and +100 EV no bucket holds two thresholds: every lookup is one load and
+    /// one comparison.
+    #[test]
+    fn usual_exposures_need_no_search() {
+        for ev in (-100..=100).step_by(20).map(f64::from) {
+            let table = TonemapTable::new(ev);
+            assert!(table.buckets.iter().all(|w| w & SEARCH == 0), "{ev} EV");
         }
     }
 }

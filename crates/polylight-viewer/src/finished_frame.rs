@@ -50,8 +50,13 @@ impl FinishedFrame {
         let table = &*table;
         let order = self.order;
         self.texels.resize(image.pixels.len(), [0; 4]);
-        self.texels.par_iter_mut().zip(&image.pixels).for_each(|(t, &p)| {
-            *t = order.texel(table.pixel(p));
+        // A row per task: the lookups inline into one loop (per pixel, rayon called the
+        // closure out of line).
+        let row = image.width.max(1) as usize;
+        self.texels.par_chunks_mut(row).zip(image.pixels.par_chunks(row)).for_each(|(texels, pixels)| {
+            for (t, &p) in texels.iter_mut().zip(pixels) {
+                *t = order.texel(table.pixel(p));
+            }
         });
         self.key = Some(key);
     }

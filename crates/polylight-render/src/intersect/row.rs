@@ -71,9 +71,14 @@ impl SceneGeometry {
         }
         let [dx, dy, dz] = &scratch.dir;
         let dirs = dx[..n].iter().zip(&dy[..n]).zip(&dz[..n]);
-        for (i, (((&x, &y), &z), (&t, &object))) in dirs.zip(scratch.t.iter().zip(&scratch.object)).enumerate() {
+        // Boxes and spheres wrote their normals; a row of planes alone leaves them unsized.
+        let [nx, ny, nz] = &scratch.local_normal;
+        let normals = (nx.len() >= n).then(|| (&nx[..n], &ny[..n], &nz[..n]));
+        for (i, (((&x, &y), &z), (&t, &object))) in
+            dirs.zip(scratch.t[..n].iter().zip(&scratch.object[..n])).enumerate()
+        {
             let ray = Ray { origin, dir: DVec3::new(x, y, z) };
-            let local_normal = |k: usize| scratch.local_normal[k][i];
+            let local_normal = normals.map_or(DVec3::ZERO, |(nx, ny, nz)| DVec3::new(nx[i], ny[i], nz[i]));
             emit.hit(i, self.finish_hit(&ray, t, object, local_normal));
         }
     }
@@ -81,7 +86,7 @@ impl SceneGeometry {
     /// The hit of one pixel from its nearest analytic hit (`object` and distance `t`): the
     /// meshes up to it, else the object's normal and position, as [`Self::intersect`] makes them.
     #[inline(always)]
-    fn finish_hit(&self, ray: &Ray, t: f64, object: u64, local_normal: impl Fn(usize) -> f64) -> Option<Hit> {
+    fn finish_hit(&self, ray: &Ray, t: f64, object: u64, local_normal: DVec3) -> Option<Hit> {
         let t_max = if object == NO_OBJECT { f64::INFINITY } else { t };
         if let Some((t, normal, material)) = self.meshes.as_ref().and_then(|m| m.intersect(ray, t_max)) {
             return Some(Hit { t, position: ray.at(t), normal, material });
@@ -91,8 +96,7 @@ impl SceneGeometry {
             let normal = object.plane_normal;
             if normal.dot(ray.dir) > 0.0 { -normal } else { normal }
         } else {
-            let local = DVec3::new(local_normal(0), local_normal(1), local_normal(2));
-            (object.normal_to_world * local).normalize()
+            (object.normal_to_world * local_normal).normalize()
         };
         Some(Hit { t, position: ray.at(t), normal, material: object.material })
     }
@@ -153,22 +157,26 @@ fn solid_row(o: DVec3, object: &Prepared, index: u64, scratch: &mut RowScratch) 
         let b = o.x * lx + o.y * ly + o.z * lz;
         *disc = b * b - (lx * lx + ly * ly + lz * lz) * c;
     }
+    // The buffers as slices of one length, taken once: indexing the scratch's vectors inside
+    // the loop reloads and bounds-checks each of them per pixel.
+    let (disc, best_t, best) = (&scratch.bound_disc[..n], &mut scratch.t[..n], &mut scratch.object[..n]);
+    let [nx, ny, nz] = &mut scratch.local_normal;
+    let (nx, ny, nz) = (&mut nx[..n], &mut ny[..n], &mut nz[..n]);
+    let is_box = object.shape == Shape::Box;
     for i in 0..n {
         // Not `>= 0`: a NaN ray goes on to the exact test, which rejects it.
-        if scratch.bound_disc[i] < 0.0 {
+        if disc[i] < 0.0 {
             continue;
         }
         let dir = DVec3::new(dx[i], dy[i], dz[i]);
         let d = object.world_to_local.transform_vector3(dir);
-        let hit = if object.shape == Shape::Box { hit_box(o, d) } else { hit_sphere(o, d) };
+        let hit = if is_box { hit_box(o, d) } else { hit_sphere(o, d) };
         if let Some((t, normal)) = hit
-            && (scratch.object[i] == NO_OBJECT || t < scratch.t[i])
+            && (best[i] == NO_OBJECT || t < best_t[i])
         {
-            scratch.t[i] = t;
-            scratch.object[i] = index;
-            for (k, c) in normal.to_array().into_iter().enumerate() {
-                scratch.local_normal[k][i] = c;
-            }
+            best_t[i] = t;
+            best[i] = index;
+            (nx[i], ny[i], nz[i]) = (normal.x, normal.y, normal.z);
         }
     }
 }
