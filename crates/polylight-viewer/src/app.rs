@@ -50,20 +50,54 @@ struct Gfx {
 /// What is in the LTC texture: the session revision and size it was rendered for.
 type LtcKey = (u64, u32, u32);
 
-/// A running `bench` (or `bench-drag`) step.
+/// A running `bench`, `bench-drag` or `bench-orbit` step.
 struct Bench {
-    /// `bench-drag`: the selected light's next move (it goes back and forth).
-    drag: Option<DVec3>,
+    /// What moves before each frame (back and forth); `None` re-renders the same view.
+    motion: Option<Motion>,
     left: u32,
     frames: u32,
     total: Duration,
     ltc: Duration,
 }
 
+/// A bench's move before each frame.
+#[derive(Clone, Copy, Debug)]
+enum Motion {
+    /// `bench-drag`: the selected light moved by this much.
+    Light(DVec3),
+    /// `bench-orbit`: the camera orbited by this many pixels of mouse drag (every ray cast again).
+    Orbit(f64),
+}
+
+impl Motion {
+    fn action(self) -> Action {
+        match self {
+            Self::Light(step) => Action::MoveLight(step),
+            Self::Orbit(pixels) => Action::Orbit(pixels, 0.0),
+        }
+    }
+
+    /// The move that undoes this one.
+    fn back(self) -> Self {
+        match self {
+            Self::Light(step) => Self::Light(-step),
+            Self::Orbit(pixels) => Self::Orbit(-pixels),
+        }
+    }
+
+    fn step_name(motion: Option<Self>) -> &'static str {
+        match motion {
+            None => "bench",
+            Some(Self::Light(_)) => "bench-drag",
+            Some(Self::Orbit(_)) => "bench-orbit",
+        }
+    }
+}
+
 impl Bench {
-    /// `frames` frames to time, moving the selected light by `drag` (then back) each one.
-    fn new(frames: u32, drag: Option<DVec3>) -> Self {
-        Self { drag, left: frames, frames: 0, total: Duration::ZERO, ltc: Duration::ZERO }
+    /// `frames` frames to time, making `motion` (then its undoing, alternately) before each.
+    fn new(frames: u32, motion: Option<Motion>) -> Self {
+        Self { motion, left: frames, frames: 0, total: Duration::ZERO, ltc: Duration::ZERO }
     }
 }
 
@@ -555,7 +589,11 @@ impl App {
                     return Ok(true);
                 }
                 Step::BenchDrag(n) => {
-                    self.bench = Some(Bench::new(n, Some(DVec3::new(0.02, 0.0, 0.0))));
+                    self.bench = Some(Bench::new(n, Some(Motion::Light(DVec3::new(0.02, 0.0, 0.0)))));
+                    return Ok(true);
+                }
+                Step::BenchOrbit(n) => {
+                    self.bench = Some(Bench::new(n, Some(Motion::Orbit(4.0))));
                     return Ok(true);
                 }
                 Step::Quit => return Ok(false),
@@ -581,12 +619,13 @@ impl App {
             event_loop.exit();
             return Ok(());
         }
-        // `bench` re-renders the same view; `bench-drag` moves the selected light each frame.
-        let forced = self.bench.as_ref().is_some_and(|b| b.drag.is_none());
-        if let Some(step) = self.bench.as_mut().and_then(|b| b.drag.as_mut()) {
-            let action = Action::MoveLight(*step);
-            *step = -*step;
-            self.session.apply(&action).map_err(|e| ViewerError::Script(format!("bench-drag: {e}")))?;
+        // `bench` re-renders the same view; `bench-drag` and `bench-orbit` move the selected
+        // light or the camera each frame.
+        let forced = self.bench.as_ref().is_some_and(|b| b.motion.is_none());
+        if let Some(motion) = self.bench.as_mut().and_then(|b| b.motion.as_mut()) {
+            let (action, name) = (motion.action(), Motion::step_name(Some(*motion)));
+            *motion = motion.back();
+            self.session.apply(&action).map_err(|e| ViewerError::Script(format!("{name}: {e}")))?;
         }
         if let Some(t) = self.update_ltc(forced)? {
             self.stats.ltc_ms = t.as_secs_f64() * 1000.0;
@@ -678,16 +717,15 @@ impl App {
             b.ltc += Duration::from_secs_f64(self.stats.ltc_ms / 1000.0);
             b.left -= 1;
             if b.left == 0 {
-                // An odd count of moves leaves the light one step away: take it back.
-                if let Some(step) = b.drag.filter(|_| b.frames % 2 == 1) {
-                    self.session
-                        .apply(&Action::MoveLight(step))
-                        .map_err(|e| ViewerError::Script(format!("bench-drag: {e}")))?;
+                // An odd count of moves leaves the light or camera one step away: take it back.
+                if let Some(motion) = b.motion.filter(|_| b.frames % 2 == 1) {
+                    let name = Motion::step_name(Some(motion));
+                    self.session.apply(&motion.action()).map_err(|e| ViewerError::Script(format!("{name}: {e}")))?;
                 }
                 let n = f64::from(b.frames);
                 println!(
                     "polylight view: {} {} frames at {w}x{h}: {:.2} ms/frame ({:.1} fps), LTC render {:.2} ms/frame on {}, shown by {}, adapter {}",
-                    if b.drag.is_some() { "bench-drag" } else { "bench" },
+                    Motion::step_name(b.motion),
                     b.frames,
                     b.total.as_secs_f64() * 1000.0 / n,
                     n / b.total.as_secs_f64(),

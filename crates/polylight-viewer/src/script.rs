@@ -20,6 +20,7 @@
 //! window-shot win.png          # the next frame as the window shows it, panel included
 //! bench 60                     # re-render LTC for 60 frames, print the frame time
 //! bench-drag 60               # the same, the selected light moved back and forth each frame
+//! bench-orbit 60              # the same, the camera orbited back and forth (rays cast again)
 //! quit
 //! ```
 
@@ -58,6 +59,9 @@ pub enum Step {
     /// Move the selected light back and forth for this many frames (each one a re-render)
     /// and print the mean frame time.
     BenchDrag(u32),
+    /// Orbit the camera back and forth for this many frames (each one casts every ray again)
+    /// and print the mean frame time.
+    BenchOrbit(u32),
     /// Close the viewer.
     Quit,
 }
@@ -127,6 +131,7 @@ fn parse_line(line: &str, steps: &mut Vec<Step>) -> Result<(), String> {
         "wait-samples" => Step::WaitSamples(count("a sample count")?),
         "bench" => Step::Bench(count("a frame count")?.max(1)),
         "bench-drag" => Step::BenchDrag(count("a frame count")?.max(1)),
+        "bench-orbit" => Step::BenchOrbit(count("a frame count")?.max(1)),
         "screenshot" => Step::Screenshot(path()?),
         "window-shot" => Step::WindowShot(path()?),
         "save-scene" => Step::SaveScene(path()?),

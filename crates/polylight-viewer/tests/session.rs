@@ -128,6 +128,9 @@ fn scripts_parse_and_errors_name_the_line() {
     assert!(matches!(steps[2], Step::MouseDown(_, m) if m.ctrl));
     assert_eq!(steps.len(), 1 + 11 + 3);
     assert_eq!(parse("shading cpu\n", "s").unwrap(), [Step::Act(Action::SetBackend(LtcBackend::Cpu))]);
+    // Bench steps time at least one frame.
+    let benches = parse("bench 3\nbench-drag 0\nbench-orbit 5\n", "b").unwrap();
+    assert_eq!(benches, [Step::Bench(3), Step::BenchDrag(1), Step::BenchOrbit(5)]);
     for (text, line) in [("frames 1\norbit 1\n", 2), ("\n\nfly 3\n", 3), ("move-light 1 nan 0", 1), ("shading fpga", 1)]
     {
         let e = parse(text, "bad.txt").unwrap_err();

@@ -143,7 +143,7 @@ fn parent() -> Result<(), Outcome> {
         "frames 2\nclick {cx} {cy}\nlight-intensity 7\ndrag left 300 200 340 190 ctrl\n\
          drag left 200 250 260 240\nscroll 1\nselect-light 2\nlight-sides 5\nselect-object 1\nroughness 0.6\n\
          select-shape-light 0\nmove-light 0.5 -0.2 0.1\nlight-radius 0.15\nframes 1\n\
-         mode reference\nframes 2\nmode ltc\nframes 1\nscreenshot {}\nshading cpu\nframes 1\nscreenshot {}\n\
+         mode reference\nframes 2\nmode ltc\nframes 1\nscreenshot {}\nshading cpu\nbench-orbit 3\nframes 1\nscreenshot {}\n\
          key h\nwindow-shot {}\nsave-scene {}\nquit\n",
         shot.display(),
         shot_cpu.display(),
