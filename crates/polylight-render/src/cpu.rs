@@ -71,7 +71,7 @@ pub fn render_cpu_reusing(scene: &Scene, width: u32, height: u32, cache: &mut Vi
     render(scene, width, height, Some(cache))
 }
 
-fn render(scene: &Scene, width: u32, height: u32, cache: Option<&mut VisibilityCache>) -> CpuRender {
+fn render(scene: &Scene, width: u32, height: u32, mut cache: Option<&mut VisibilityCache>) -> CpuRender {
     let tables = MaterialTables::new(LtcTable::ggx(), &scene.materials);
     // Textured quads are shaded with the scalar core calls, like the shape lights.
     let lights: Vec<KernelLight> = scene
@@ -87,7 +87,6 @@ fn render(scene: &Scene, width: u32, height: u32, cache: Option<&mut VisibilityC
     let shading =
         RowShading { tables: &tables, lights: &lights, others: &others, scalar_only: has_scalar_only_lights(scene) };
     let (eye, scalar_only) = (scene.camera.position, shading.scalar_only);
-    let mut cache = cache;
     // Every pixel is written below (each row is shaded whole), so a recycled image serves.
     let spare = cache.as_mut().and_then(|c| c.take_spare(width, height));
     let mut image = spare.unwrap_or_else(|| HdrImage::black(width, height));

@@ -103,13 +103,15 @@ pub fn tonemap_to_srgb8(image: &HdrImage, exposure_ev: f64) -> Vec<u8> {
 
 /// Narkowicz's fit of the ACES filmic curve (2016):
 /// `x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14)`, clamped to [0, 1]; 0 for negative or NaN
-/// input.
+/// input. The curve reaches 1 at `x = 7.24` (`0.08 x^2 = 0.56 x + 0.14`) and the clamp holds it
+/// there, so from 8 on the result is 1 directly: the same value, and it stays 1 where `x^2`
+/// overflows (`inf / inf` would be NaN, a black pixel, at exposures beyond +380 EV).
 #[must_use]
 pub fn aces_fitted(x: f64) -> f64 {
     if x.is_nan() || x <= 0.0 {
         return 0.0;
     }
-    if x == f64::INFINITY {
+    if x >= 8.0 {
         return 1.0;
     }
     (x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0)

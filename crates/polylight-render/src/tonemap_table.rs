@@ -7,9 +7,9 @@
 //! bisection on the formula itself). Positive finite f32 values order like their bit patterns;
 //! the top bits (`bits >> SHIFT`, buckets 2^-8 wide relative to the value) index one word per
 //! bucket: the byte at the bucket's start and where in the bucket the one threshold inside it
-//! lies, if any, so a lookup is one load and one comparison. The thresholds are at least 1.4 %
+//! lies, if any, so a lookup is one load and one comparison. The thresholds are at least 1.38 %
 //! apart and a bucket spans at most 0.4 %, so a bucket rarely holds two (only where the scaled
-//! thresholds fall among subnormals, at exposures beyond +100 EV); those buckets are marked and
+//! thresholds fall among subnormals, from about +124 EV on); those buckets are marked and
 //! searched in `first`. Zero is the first bucket's start (a miss, the commonest value of all,
 //! costs a lookup, not the formula); negative, infinite and NaN inputs take the formula.
 
@@ -27,6 +27,8 @@ const OFFSET_MASK: u32 = (1 << SHIFT) - 1;
 const NO_THRESHOLD: u32 = 1 << SHIFT;
 /// A bucket word's flag: more than one threshold lies in the bucket (search `first`).
 const SEARCH: u32 = 1 << 31;
+/// A bucket word's offset field.
+const OFFSET_FIELD: u32 = 0xffff;
 
 /// The PNG bytes of linear values at one exposure.
 #[derive(Clone, Debug)]
@@ -89,7 +91,7 @@ impl TonemapTable {
             }
             return code as u8;
         }
-        start + u8::from(bits & OFFSET_MASK >= word & 0xffff)
+        start + u8::from(bits & OFFSET_MASK >= word & OFFSET_FIELD)
     }
 
     /// The RGB bytes of a linear RGB pixel.
@@ -103,8 +105,10 @@ impl TonemapTable {
 /// The word of bucket `b` whose start has byte `start` (see [`TonemapTable`]'s `buckets`).
 fn bucket_word(b: u32, start: u8, first: &[u32; 257]) -> u32 {
     let (lo, hi) = (b << SHIFT, (b + 1) << SHIFT);
-    // Thresholds strictly inside the bucket: the start's byte already counts one at `lo`.
-    let mut inside = first[usize::from(start) + 1..256].iter().take_while(|&&t| t < hi).filter(|&&t| t > lo);
+    // The thresholds above the start's byte, all beyond `lo` (which has that byte), that lie
+    // in the bucket.
+    debug_assert!(first[usize::from(start) + 1] > lo);
+    let mut inside = first[usize::from(start) + 1..256].iter().take_while(|&&t| t < hi);
     let offset = match (inside.next(), inside.next()) {
         (None, _) => NO_THRESHOLD,
         (Some(&t), None) => t & OFFSET_MASK,
@@ -160,23 +164,41 @@ mod tests {
         }
     }
 
-    /// At +140 EV the thresholds are subnormal, where a bucket spans many of them: those
-    /// buckets are searched, and still give the formula's bytes.
+    /// Beyond about +124 EV the thresholds are subnormal, where a bucket can span several:
+    /// those buckets are searched (at +125 EV among buckets holding one; at +140 EV all 255
+    /// thresholds lie in bucket 0), and the bytes are still the formula's.
     #[test]
     fn buckets_with_several_thresholds_are_searched() {
-        let ev = 140.0;
-        let table = TonemapTable::new(ev);
-        let exposure = 2f64.powf(ev);
-        assert!(table.buckets.iter().any(|w| w & SEARCH != 0), "no searched bucket at {ev} EV");
-        let check = |bits: u32| {
-            let x = f32::from_bits(bits);
-            assert_eq!(table.byte(x), tonemap_byte_exact(x, exposure), "x = {x:e} at {ev} EV");
-        };
-        for &t in table.first[1..256].iter().filter(|&&t| t != u32::MAX) {
-            (t.saturating_sub(3)..=t + 3).for_each(check);
+        for ev in [125.0, 140.0] {
+            let table = TonemapTable::new(ev);
+            let exposure = 2f64.powf(ev);
+            assert!(table.buckets.iter().any(|w| w & SEARCH != 0), "no searched bucket at {ev} EV");
+            let check = |bits: u32| {
+                let x = f32::from_bits(bits);
+                assert_eq!(table.byte(x), tonemap_byte_exact(x, exposure), "x = {x:e} at {ev} EV");
+            };
+            for &t in table.first[1..256].iter().filter(|&&t| t != u32::MAX) {
+                (t.saturating_sub(3)..=t + 3).for_each(check);
+            }
+            (1..INFINITY_BITS).step_by(7919).for_each(check);
+            // The subnormals, where the searched buckets are.
+            (0..1 << 23).step_by(7).for_each(check);
         }
-        (1..INFINITY_BITS).step_by(7919).for_each(check);
-        (0..1 << 20).step_by(17).for_each(check);
+    }
+
+    /// Far beyond any useful exposure the pipeline still maps a bright value to white (the
+    /// ACES curve's square overflows f64 from about +380 EV).
+    #[test]
+    fn extreme_exposures_keep_bright_values_white() {
+        // Values whose scaled square overflows at each exposure (`inf / inf` before).
+        for (ev, values) in [(500.0, &[1e10, 1e20, 3.3e33][..]), (1000.0, &[1e-30, 1.0][..])] {
+            let table = TonemapTable::new(ev);
+            for &x in values {
+                assert_eq!(tonemap_byte_exact(x, 2f64.powf(ev)), 255, "{x} at {ev} EV");
+                assert_eq!(table.byte(x), 255, "{x} at {ev} EV");
+            }
+            assert_eq!(table.byte(0.0), 0, "{ev} EV");
+        }
     }
 
     #[test]

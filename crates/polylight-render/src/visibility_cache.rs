@@ -86,14 +86,17 @@ impl VisibilityCache {
 
     /// Takes back an image of an earlier render that the caller no longer needs: the next
     /// render through the cache at its size overwrites every pixel of it instead of allocating
-    /// a new image (at 1280x720, 11 MB zeroed on one thread before the rows start).
+    /// a new zeroed one (at 1280x720, 11 MB that the allocator zeroes on one thread when it
+    /// reuses freed memory, before the rows start). An image whose pixels do not match its
+    /// size is dropped.
     pub fn recycle(&mut self, image: HdrImage) {
         self.spare = Some(image);
     }
 
     /// The spare image if it is `width x height`, for a render to overwrite.
     pub(crate) fn take_spare(&mut self, width: u32, height: u32) -> Option<HdrImage> {
-        self.spare.take().filter(|i| (i.width, i.height) == (width, height))
+        let len = width as usize * height as usize;
+        self.spare.take().filter(|i| (i.width, i.height) == (width, height) && i.pixels.len() == len)
     }
 
     /// Whether the last render through the cache reused its rows.

@@ -3,7 +3,7 @@
 //! is always `render_cpu`'s, bit for bit.
 
 use glam::DVec3;
-use polylight_render::{Scene, VisibilityCache, render_cpu, render_cpu_reusing};
+use polylight_render::{HdrImage, Scene, VisibilityCache, render_cpu, render_cpu_reusing};
 use std::path::Path;
 
 const SIZE: (u32, u32) = (96, 54);
@@ -59,6 +59,31 @@ fn light_and_material_edits_reuse_visibility_and_view_edits_recast() {
         cache.clear();
         check(&mut cache, &scene, (SIZE.0 + 8, SIZE.1), false, &format!("{name}: cleared"));
     }
+}
+
+/// Recycled images (NaN-filled by `check`) are overwritten where the polygon kernel has no
+/// light: only shape lights and textured quads, and no light at all.
+#[test]
+fn recycled_images_are_overwritten_without_kernel_lights() {
+    let mut shapes = scene("shapes.toml");
+    shapes.lights.retain(|l| l.texture.is_some());
+    let mut dark = scene("default.toml");
+    dark.lights.clear();
+    dark.shape_lights.clear();
+    for (what, scene) in [("shape lights and textured quads", &shapes), ("no light", &dark)] {
+        let mut cache = VisibilityCache::new();
+        check(&mut cache, scene, SIZE, false, &format!("{what}: first render"));
+        check(&mut cache, scene, SIZE, true, &format!("{what}: into the recycled image"));
+        cache.forget();
+        check(&mut cache, scene, SIZE, false, &format!("{what}: forgotten, into the recycled image"));
+    }
+    // An image whose pixels do not match its size is not written into.
+    let scene = scene("default.toml");
+    let mut cache = VisibilityCache::new();
+    let pixels = vec![[f32::NAN; 3]; (SIZE.0 * (SIZE.1 + 1)) as usize];
+    cache.recycle(HdrImage { width: SIZE.0, height: SIZE.1, pixels });
+    let got = render_cpu_reusing(&scene, SIZE.0, SIZE.1, &mut cache);
+    assert!(got == render_cpu(&scene, SIZE.0, SIZE.1), "an inconsistent recycled image was used");
 }
 
 #[test]

@@ -30,9 +30,12 @@ fn vs_fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> 
 }
 
 // Narkowicz 2016, "ACES Filmic Tone Mapping Curve": x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14).
+// From 8 on the curve is clamped to 1; returned directly, so y^2 overflowing f32 (inf / inf)
+// cannot make a bright pixel black.
 fn aces_fitted(x: vec3<f32>) -> vec3<f32> {
     let y = max(x, vec3<f32>(0.0));
-    return clamp(y * (2.51 * y + 0.03) / (y * (2.43 * y + 0.59) + 0.14), vec3<f32>(0.0), vec3<f32>(1.0));
+    let curve = clamp(y * (2.51 * y + 0.03) / (y * (2.43 * y + 0.59) + 0.14), vec3<f32>(0.0), vec3<f32>(1.0));
+    return select(curve, vec3<f32>(1.0), y >= vec3<f32>(8.0));
 }
 
 // IEC 61966-2-1: 12.92 y below 0.0031308, else 1.055 y^(1/2.4) - 0.055.

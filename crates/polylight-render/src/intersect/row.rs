@@ -71,7 +71,8 @@ impl SceneGeometry {
         }
         let [dx, dy, dz] = &scratch.dir;
         let dirs = dx[..n].iter().zip(&dy[..n]).zip(&dz[..n]);
-        // Boxes and spheres wrote their normals; a row of planes alone leaves them unsized.
+        // Boxes and spheres wrote their normals; a row without them may leave them unsized (or
+        // sized by an earlier scene, unread: no pixel's hit is then a box or sphere).
         let [nx, ny, nz] = &scratch.local_normal;
         let normals = (nx.len() >= n).then(|| (&nx[..n], &ny[..n], &nz[..n]));
         for (i, (((&x, &y), &z), (&t, &object))) in
