@@ -3,16 +3,17 @@
 //! a short, repeatable run to profile (`perf record`, or `valgrind --tool=callgrind` with
 //! `FRAMES=1 RAYON_NUM_THREADS=1`, whose instruction counts do not depend on the load).
 //!
-//! `cargo run --release -p polylight-render --example render_timing -- [SCENE.toml] [--size WxH] [--frames N]`
-//! (default: the built-in scene, 1280x720, 30 frames). `POLYLIGHT_CPU_PORTABLE=1` times the
+//! `cargo run --release -p polylight-render --example render_timing -- [SCENE.toml] [--size WxH] [--frames N]
+//! [--horizon clip|sphere]` (default: the built-in scene, 1280x720, 30 frames, exact clipping). `POLYLIGHT_CPU_PORTABLE=1` times the
 //! portable kernel path.
 
 use anyhow::{Context, Result, bail};
-use polylight_render::{Scene, render_cpu};
+use polylight::Horizon;
+use polylight_render::{Scene, render_cpu_with};
 use std::time::Instant;
 
 fn main() -> Result<()> {
-    let (mut scene_path, mut size, mut frames) = (None, (1280, 720), 30usize);
+    let (mut scene_path, mut size, mut frames, mut horizon) = (None, (1280, 720), 30usize, Horizon::Clip);
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
@@ -22,6 +23,13 @@ fn main() -> Result<()> {
                 size = (w.parse().context("--size width")?, h.parse().context("--size height")?);
             }
             "--frames" => frames = args.next().context("--frames needs N")?.parse().context("--frames")?,
+            "--horizon" => {
+                horizon = match args.next().as_deref() {
+                    Some("clip") => Horizon::Clip,
+                    Some("sphere") => Horizon::SphereApproximation,
+                    other => bail!("--horizon needs clip or sphere, got {other:?}"),
+                }
+            }
             other if other.starts_with("--") => bail!("unknown option {other}"),
             path => scene_path = Some(path.to_owned()),
         }
@@ -36,10 +44,10 @@ fn main() -> Result<()> {
     let mut best = f64::INFINITY;
     for _ in 0..frames {
         let start = Instant::now();
-        std::hint::black_box(render_cpu(&scene, size.0, size.1));
+        std::hint::black_box(render_cpu_with(&scene, size.0, size.1, horizon));
         best = best.min(start.elapsed().as_secs_f64() * 1e3);
     }
     let name = scene_path.as_deref().unwrap_or("the default scene");
-    println!("{name} at {}x{}: fastest of {frames} frames {best:.2} ms", size.0, size.1);
+    println!("{name} at {}x{} ({horizon:?}): fastest of {frames} frames {best:.2} ms", size.0, size.1);
     Ok(())
 }

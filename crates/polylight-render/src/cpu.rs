@@ -58,7 +58,7 @@ pub struct CpuRender {
 /// computes [`shade_point`] in f32 (see [`crate::simd`] for how close it is).
 #[must_use]
 pub fn render_cpu(scene: &Scene, width: u32, height: u32) -> CpuRender {
-    render(scene, width, height, None)
+    render(scene, width, height, None, Horizon::Clip)
 }
 
 /// [`render_cpu`] that keeps the G-buffer rows in `cache` and shades the stored ones again
@@ -68,24 +68,55 @@ pub fn render_cpu(scene: &Scene, width: u32, height: u32) -> CpuRender {
 /// for bit.
 #[must_use]
 pub fn render_cpu_reusing(scene: &Scene, width: u32, height: u32, cache: &mut VisibilityCache) -> CpuRender {
-    render(scene, width, height, Some(cache))
+    render(scene, width, height, Some(cache), Horizon::Clip)
 }
 
-fn render(scene: &Scene, width: u32, height: u32, mut cache: Option<&mut VisibilityCache>) -> CpuRender {
+/// [`render_cpu`] with the horizon treatment of the untextured polygon lights chosen:
+/// [`Horizon::Clip`] is [`render_cpu`]; [`Horizon::SphereApproximation`] shades them as
+/// [`shade_point_with`] does (the unclipped transformed vector form factor through the clipped
+/// sphere, light wholly below the horizon or behind a one-sided light 0), in f64 lanes beside
+/// the shape lights instead of the f32 polygon kernel, so it equals [`shade_point_with`] up to
+/// rounding.
+#[must_use]
+pub fn render_cpu_with(scene: &Scene, width: u32, height: u32, horizon: Horizon) -> CpuRender {
+    render(scene, width, height, None, horizon)
+}
+
+/// [`render_cpu_reusing`] with the horizon treatment chosen ([`render_cpu_with`]).
+#[must_use]
+pub fn render_cpu_reusing_with(
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    cache: &mut VisibilityCache,
+    horizon: Horizon,
+) -> CpuRender {
+    render(scene, width, height, Some(cache), horizon)
+}
+
+fn render(
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    mut cache: Option<&mut VisibilityCache>,
+    horizon: Horizon,
+) -> CpuRender {
     let tables = MaterialTables::new(LtcTable::ggx(), &scene.materials);
-    // Textured quads are shaded with the scalar core calls, like the shape lights.
-    let lights: Vec<KernelLight> = scene
-        .lights
-        .iter()
-        .filter(|l| l.texture.is_none())
-        .map(|l| KernelLight::new(l, scene.camera.position))
-        .collect();
-    let shapes: Vec<LaneShapeLight> = scene.shape_lights.iter().map(LaneShapeLight::new).collect();
+    let sphere = horizon == Horizon::SphereApproximation;
+    // Textured quads are shaded with the scalar core calls, like the shape lights; under the
+    // sphere approximation the plain polygons go with the shape lights' f64 lanes.
+    let plain = scene.lights.iter().filter(|l| l.texture.is_none());
+    let lights: Vec<KernelLight> =
+        if sphere { Vec::new() } else { plain.clone().map(|l| KernelLight::new(l, scene.camera.position)).collect() };
+    let mut shapes: Vec<LaneShapeLight> = scene.shape_lights.iter().map(LaneShapeLight::new).collect();
+    if sphere {
+        shapes.extend(plain.map(LaneShapeLight::sphere_polygon));
+    }
     let shape_materials = ShapeMaterials::new(&scene.materials);
     let others =
         Others { scene, table: LtcTable::ggx(), tables: &tables, materials: &shape_materials, shapes: &shapes };
-    let shading =
-        RowShading { tables: &tables, lights: &lights, others: &others, scalar_only: has_scalar_only_lights(scene) };
+    let scalar_only = has_scalar_only_lights(scene) || (sphere && !shapes.is_empty());
+    let shading = RowShading { tables: &tables, lights: &lights, others: &others, scalar_only };
     let (eye, scalar_only) = (scene.camera.position, shading.scalar_only);
     // Every pixel is written below (each row is shaded whole), so a recycled image serves.
     let spare = cache.as_mut().and_then(|c| c.take_spare(width, height));

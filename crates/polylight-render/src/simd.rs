@@ -30,6 +30,7 @@ pub mod light;
 pub mod line;
 pub mod shapes;
 pub mod sphere;
+pub mod sphere_polygon;
 pub mod table;
 
 pub use dispatch::{KernelPath, shade_gbuffer, shade_gbuffer_on};
