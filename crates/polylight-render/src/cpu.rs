@@ -74,9 +74,9 @@ pub fn render_cpu_reusing(scene: &Scene, width: u32, height: u32, cache: &mut Vi
 /// [`render_cpu`] with the horizon treatment of the untextured polygon lights chosen:
 /// [`Horizon::Clip`] is [`render_cpu`]; [`Horizon::SphereApproximation`] shades them as
 /// [`shade_point_with`] does (the unclipped transformed vector form factor through the clipped
-/// sphere, light wholly below the horizon or behind a one-sided light 0), in f64 lanes beside
-/// the shape lights instead of the f32 polygon kernel, so it equals [`shade_point_with`] up to
-/// rounding.
+/// sphere; a light wholly below the horizon or behind a one-sided light gives 0), in the same
+/// f32 kernel ([`crate::simd::clipless`]), within the kernel's tolerance of
+/// [`shade_point_with`].
 #[must_use]
 pub fn render_cpu_with(scene: &Scene, width: u32, height: u32, horizon: Horizon) -> CpuRender {
     render(scene, width, height, None, horizon)
@@ -102,20 +102,18 @@ fn render(
     horizon: Horizon,
 ) -> CpuRender {
     let tables = MaterialTables::new(LtcTable::ggx(), &scene.materials);
-    let sphere = horizon == Horizon::SphereApproximation;
-    // Textured quads are shaded with the scalar core calls, like the shape lights; under the
-    // sphere approximation the plain polygons go with the shape lights' f64 lanes.
-    let plain = scene.lights.iter().filter(|l| l.texture.is_none());
-    let lights: Vec<KernelLight> =
-        if sphere { Vec::new() } else { plain.clone().map(|l| KernelLight::new(l, scene.camera.position)).collect() };
-    let mut shapes: Vec<LaneShapeLight> = scene.shape_lights.iter().map(LaneShapeLight::new).collect();
-    if sphere {
-        shapes.extend(plain.map(LaneShapeLight::sphere_polygon));
-    }
+    // Textured quads are shaded with the scalar core calls, like the shape lights.
+    let lights: Vec<KernelLight> = scene
+        .lights
+        .iter()
+        .filter(|l| l.texture.is_none())
+        .map(|l| KernelLight::new(l, scene.camera.position).with_horizon(horizon))
+        .collect();
+    let shapes: Vec<LaneShapeLight> = scene.shape_lights.iter().map(LaneShapeLight::new).collect();
     let shape_materials = ShapeMaterials::new(&scene.materials);
     let others =
         Others { scene, table: LtcTable::ggx(), tables: &tables, materials: &shape_materials, shapes: &shapes };
-    let scalar_only = has_scalar_only_lights(scene) || (sphere && !shapes.is_empty());
+    let scalar_only = has_scalar_only_lights(scene);
     let shading = RowShading { tables: &tables, lights: &lights, others: &others, scalar_only };
     let (eye, scalar_only) = (scene.camera.position, shading.scalar_only);
     // Every pixel is written below (each row is shaded whole), so a recycled image serves.

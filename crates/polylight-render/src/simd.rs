@@ -18,6 +18,7 @@
 //! edge); the tests state the bound.
 
 pub mod clip;
+pub mod clipless;
 pub mod dispatch;
 pub mod edge;
 pub mod ellipse;
@@ -30,7 +31,6 @@ pub mod light;
 pub mod line;
 pub mod shapes;
 pub mod sphere;
-pub mod sphere_polygon;
 pub mod table;
 
 pub use dispatch::{KernelPath, shade_gbuffer, shade_gbuffer_on};

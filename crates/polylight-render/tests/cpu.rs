@@ -331,10 +331,10 @@ fn tonemap_and_oetf_are_the_stated_curves() {
 
 mod kernel {
     use glam::DVec3;
-    use polylight::{LtcTable, Polygon, ShadingFrame, SpecularLobe};
-    use polylight_render::cpu::render_cpu_scalar;
+    use polylight::{Horizon, LtcTable, Polygon, ShadingFrame, SpecularLobe};
+    use polylight_render::cpu::{render_cpu_scalar, shade_point_with};
     use polylight_render::simd::{GBuffer, KernelLight, MaterialTables, shade_gbuffer};
-    use polylight_render::{CameraRays, Hit, Scene, SceneGeometry, render_cpu, shade_point};
+    use polylight_render::{CameraRays, Hit, Scene, SceneGeometry, render_cpu, render_cpu_with, shade_point};
 
     /// SplitMix64: a seeded, dependency-free source of test configurations.
     struct Rng(u64);
@@ -657,5 +657,98 @@ mod kernel {
         let want = shade_point(&scene, LtcTable::ggx(), &hits[8].unwrap(), eye);
         let tol = tolerance(&scene, &hits[8].unwrap(), eye);
         assert!((got[8] - want).abs().cmple(tol).all() && want.min_element() > 0.1, "{} vs {want}", got[8]);
+    }
+
+    /// `render_cpu_with(.., SphereApproximation)` (the kernel's clipless path) against
+    /// `shade_point_with(.., SphereApproximation)` at every pixel of `scene`; returns the lit
+    /// pixels and the worst error over its tolerance. The tolerance is the clipped path's
+    /// ([`tolerance`]: the vertices' f32 rounding, the fast edge fit, the table) times 3, the
+    /// clipped cap's slope in the vector form factor away from `|F| = 1` (its area and centre
+    /// move with `F`, each by at most a perimeter's worth; `tests/simd_clipless.rs`), plus the
+    /// f32 cap's own 2e-6 per light.
+    fn check_sphere_mode(scene: &Scene, w: u32, h: u32) -> (usize, f64) {
+        let fast = render_cpu_with(scene, w, h, Horizon::SphereApproximation);
+        assert_eq!(fast.non_finite_pixels, 0);
+        let rays = CameraRays::new(&scene.camera, w, h);
+        let geometry = SceneGeometry::new(scene);
+        let cap: DVec3 = scene.lights.iter().map(|l| l.radiance() * 2.0 * 2e-6).sum();
+        let (mut lit, mut worst) = (0, 0.0f64);
+        for y in 0..h {
+            for x in 0..w {
+                let got = DVec3::from_array(fast.image.pixel(x, y).map(f64::from));
+                let ray = rays.ray(x, y);
+                let (want, tol) = match geometry.intersect(&ray) {
+                    Some(hit) => {
+                        let want =
+                            shade_point_with(scene, LtcTable::ggx(), &hit, ray.origin, Horizon::SphereApproximation);
+                        (want, 3.0 * tolerance(scene, &hit, ray.origin) + cap + want.abs() * 1e-6)
+                    }
+                    None => (DVec3::ZERO, DVec3::ZERO),
+                };
+                let err = (got - want).abs();
+                assert!(err.cmple(tol).all(), "pixel ({x}, {y}): {got} vs {want}, tolerance {tol}");
+                worst = worst.max((err / tol.max(DVec3::splat(f64::MIN_POSITIVE))).max_element());
+                lit += usize::from(want.max_element() > 0.01);
+            }
+        }
+        (lit, worst)
+    }
+
+    /// The sphere mode on the default scene matches the scalar path, and differs from the
+    /// exact mode where the scene's light crosses the floor's horizon (the approximation is not
+    /// exact there), agreeing elsewhere.
+    #[test]
+    fn sphere_mode_matches_shade_point_with_on_the_default_scene() {
+        let scene = Scene::default_scene();
+        let (w, h) = (160, 90);
+        let (lit, worst) = check_sphere_mode(&scene, w, h);
+        assert!(lit > (w * h / 2) as usize, "{lit} lit pixels");
+        let (exact, sphere) = (render_cpu(&scene, w, h), render_cpu_with(&scene, w, h, Horizon::SphereApproximation));
+        let value = |p: [f32; 3]| DVec3::from_array(p.map(f64::from));
+        let differ = exact
+            .image
+            .pixels
+            .iter()
+            .zip(&sphere.image.pixels)
+            .filter(|(p, q)| {
+                let (p, q) = (value(**p), value(**q));
+                (p - q).abs().max_element() > 0.01 * p.max(q).max_element().max(1e-3)
+            })
+            .count();
+        println!(
+            "worst error / tolerance {worst:.3e}; {differ} of {} pixels differ by over 1% from the exact mode",
+            w * h
+        );
+        assert!(differ > 0, "the sphere approximation gave the exact image");
+        assert!(differ < (w * h / 2) as usize, "{differ} pixels differ by more than 1%");
+    }
+
+    /// The sphere mode on `scenes/shapes.toml`: its plain quad by the kernel's clipless path,
+    /// the other lights as in the exact mode.
+    #[test]
+    fn sphere_mode_matches_shade_point_with_on_the_shapes_scene() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/shapes.toml");
+        let scene = Scene::load(path).unwrap_or_else(|e| panic!("{e}"));
+        let (lit, worst) = check_sphere_mode(&scene, 160, 90);
+        println!("worst error / tolerance {worst:.3e}");
+        assert!(lit > 160 * 90 / 2, "{lit} lit pixels");
+    }
+
+    /// Switching modes through one cache gives each mode's fresh image, bit for bit.
+    #[test]
+    fn switching_horizon_modes_through_the_cache_gives_the_fresh_images() {
+        use polylight_render::{VisibilityCache, render_cpu_reusing_with};
+        let scene = Scene::default_scene();
+        let (w, h) = (96, 54);
+        let fresh_clip = render_cpu(&scene, w, h);
+        let fresh_sphere = render_cpu_with(&scene, w, h, Horizon::SphereApproximation);
+        assert_eq!(fresh_clip.image, render_cpu_with(&scene, w, h, Horizon::Clip).image);
+        let mut cache = VisibilityCache::default();
+        for horizon in [Horizon::Clip, Horizon::SphereApproximation, Horizon::Clip, Horizon::SphereApproximation] {
+            let render = render_cpu_reusing_with(&scene, w, h, &mut cache, horizon);
+            let want = if horizon == Horizon::Clip { &fresh_clip } else { &fresh_sphere };
+            assert_eq!(render.image, want.image, "{horizon:?}");
+            cache.recycle(render.image);
+        }
     }
 }

@@ -396,7 +396,11 @@ impl App {
         }
         let start = Instant::now();
         let scene = self.session.scene_for_render();
-        if self.session.backend == LtcBackend::Cpu && self.session.clipping == Clipping::Exact {
+        let horizon = match self.session.clipping {
+            Clipping::Exact => polylight::Horizon::Clip,
+            Clipping::Sphere => polylight::Horizon::SphereApproximation,
+        };
+        if self.session.backend == LtcBackend::Cpu {
             let gfx = self.gfx.as_mut().ok_or_else(|| ViewerError::Start("no window".into()))?;
             if force {
                 // A forced re-render (`bench`) measures the whole frame, rays included.
@@ -406,7 +410,7 @@ impl App {
             if let Some((_, old)) = self.ltc_image.take() {
                 self.visibility.recycle(old);
             }
-            let render = polylight_render::render_cpu_reusing(&scene, w, h, &mut self.visibility);
+            let render = polylight_render::render_cpu_reusing_with(&scene, w, h, &mut self.visibility, horizon);
             if gfx.finished.is_some() {
                 self.ltc_upload_pending = true;
             } else {
@@ -436,10 +440,7 @@ impl App {
             self.ltc_frame = Some(frame);
         }
         let frame = self.ltc_frame.as_mut().ok_or_else(|| ViewerError::Start("no frame".into()))?;
-        frame.set_horizon(match self.session.clipping {
-            Clipping::Exact => polylight::Horizon::Clip,
-            Clipping::Sphere => polylight::Horizon::SphereApproximation,
-        });
+        frame.set_horizon(horizon);
         frame.draw().map_err(err)?;
         Ok(Some(self.ltc_done(key, start)))
     }

@@ -50,9 +50,9 @@ pub enum LtcBackend {
     /// device.
     #[default]
     Gpu,
-    /// The CPU renderer's SIMD kernel (`polylight_render::render_cpu`), uploaded as a texture:
-    /// several times faster than a software adapter such as lavapipe. Exact clipping only: in
-    /// sphere-approximation mode the GPU renderer draws.
+    /// The CPU renderer's SIMD kernel (`polylight_render::render_cpu_with`, either horizon
+    /// treatment), uploaded as a texture: several times faster than a software adapter such as
+    /// lavapipe.
     Cpu,
 }
 

@@ -1,16 +1,19 @@
 //! The viewer under Xvfb on whatever adapter wgpu finds (lavapipe on CI): a script drives a
 //! click, drags and panel edits, takes a screenshot with the viewer's own command, switches the
-//! LTC shading to the CPU, takes a second one and saves the scene. The first screenshot must
-//! match `polylight_gpu`'s headless render of the saved scene, the second `render_cpu`'s, both
-//! tonemapped by `polylight_render::image_out`, to one 8-bit step.
+//! LTC shading to the CPU, takes a second one, a shot of the window, a third screenshot with the
+//! sphere approximation and saves the scene. The first screenshot must match `polylight_gpu`'s
+//! headless render of the saved scene, the second and the window `render_cpu`'s, the third
+//! `render_cpu_with(.., SphereApproximation)`'s, all tonemapped by `polylight_render::image_out`,
+//! to one 8-bit step.
 //!
 //! Skips (with a message) without Xvfb or an adapter; with `POLYLIGHT_REQUIRE_GPU=1` those
 //! are failures.
 
 use glam::DVec3;
+use polylight::Horizon;
 use polylight_gpu::GpuRenderer;
 use polylight_render::image_out::tonemap_to_srgb8;
-use polylight_render::{Scene, ShapeLight, render_cpu};
+use polylight_render::{Scene, ShapeLight, render_cpu, render_cpu_with};
 use polylight_viewer::light_edit::centroid;
 use polylight_viewer::orbit::OrbitCamera;
 use polylight_viewer::session::LtcBackend;
@@ -129,6 +132,7 @@ fn parent() -> Result<(), Outcome> {
     let (shot, saved) = (dir.path().join("shot.png"), dir.path().join("edited.toml"));
     let shot_cpu = dir.path().join("shot_cpu.png");
     let window = dir.path().join("window.png");
+    let shot_sphere = dir.path().join("shot_sphere.png");
     // Light 0's centroid on screen in the initial view: the click must select it (checked
     // below through the intensity the script then sets).
     let default = test_scene();
@@ -144,10 +148,11 @@ fn parent() -> Result<(), Outcome> {
          drag left 200 250 260 240\nscroll 1\nselect-light 2\nlight-sides 5\nselect-object 1\nroughness 0.6\n\
          select-shape-light 0\nmove-light 0.5 -0.2 0.1\nlight-radius 0.15\nframes 1\n\
          mode reference\nframes 2\nmode ltc\nframes 1\nscreenshot {}\nshading cpu\nbench-orbit 3\nframes 1\nscreenshot {}\n\
-         key h\nwindow-shot {}\nsave-scene {}\nquit\n",
+         key h\nwindow-shot {}\nclipping sphere\nframes 1\nscreenshot {}\nsave-scene {}\nquit\n",
         shot.display(),
         shot_cpu.display(),
         window.display(),
+        shot_sphere.display(),
         saved.display()
     );
     let script_path = dir.path().join("script.txt");
@@ -181,7 +186,7 @@ fn parent() -> Result<(), Outcome> {
     if !status.success() {
         return Err(fail(format!("the viewer exited with {status}")));
     }
-    check(&gpu, (&shot, &shot_cpu, &window), &saved, &default)
+    check(&gpu, (&shot, &shot_cpu, &window, &shot_sphere), &saved, &default)
 }
 
 fn load_png(path: &PathBuf) -> Result<(u32, u32, Vec<u8>), Outcome> {
@@ -197,7 +202,7 @@ fn steps(got: &[u8], want: &[u8]) -> (u8, usize) {
 
 fn check(
     gpu: &GpuRenderer,
-    (shot, shot_cpu, window): (&PathBuf, &PathBuf, &PathBuf),
+    (shot, shot_cpu, window, shot_sphere): (&PathBuf, &PathBuf, &PathBuf, &PathBuf),
     saved: &Path,
     default: &Scene,
 ) -> Result<(), Outcome> {
@@ -256,6 +261,19 @@ fn check(
         return Err(fail(format!(
             "the window ({ww}x{wh}) differs from render_cpu by up to {max} steps ({bad} channels > 1)"
         )));
+    }
+    // The sphere approximation on the CPU: `render_cpu_with`'s image, and not the exact one.
+    let (sw, sh, got_sphere) = load_png(shot_sphere)?;
+    let sphere = render_cpu_with(&edited, sw, sh, Horizon::SphereApproximation);
+    let want_sphere = tonemap_to_srgb8(&sphere.image, edited.camera.exposure_ev);
+    let (max, bad) = steps(&got_sphere, &want_sphere);
+    if (sw, sh) != SIZE || max > 1 {
+        return Err(fail(format!(
+            "the CPU sphere-mode screenshot ({sw}x{sh}) differs from render_cpu_with by up to {max} steps ({bad} channels > 1)"
+        )));
+    }
+    if want_sphere != want_cpu && got_sphere == got_cpu {
+        return Err(fail("the sphere-mode screenshot is the exact one: the clipping switch did not re-render"));
     }
     // Where the two renderers' bytes differ, so must the two screenshots (not a stale frame).
     if want_cpu != want && got_cpu == got {

@@ -25,6 +25,7 @@ use crate::intersect::{Hit, RowScratch, SceneGeometry};
 #[cfg(target_arch = "x86_64")]
 use avx2_lanes::F8;
 use glam::DVec3;
+use polylight::Horizon;
 use std::sync::OnceLock;
 
 /// Which lanes shade a G-buffer.
@@ -81,26 +82,38 @@ pub fn shade_gbuffer_on(
     lights: &[KernelLight],
     out: &mut [[f32; 3]],
 ) -> usize {
+    // The clipless branch is compiled in only where a light needs it.
+    let clipless = lights.iter().any(|l| l.horizon == Horizon::SphereApproximation);
     #[cfg(target_arch = "x86_64")]
     if path == KernelPath::Avx2 && path.available() {
         // SAFETY: `shade_gbuffer_avx2` is compiled for AVX2 and FMA, and `available` just
         // checked (`is_x86_feature_detected!`) that this CPU has both.
-        return unsafe { shade_gbuffer_avx2(gbuffer, tables, lights, out) };
+        return unsafe {
+            if clipless {
+                shade_gbuffer_avx2::<true>(gbuffer, tables, lights, out)
+            } else {
+                shade_gbuffer_avx2::<false>(gbuffer, tables, lights, out)
+            }
+        };
     }
     let _ = path;
-    shade_gbuffer_lanes::<Lanes>(gbuffer, tables, lights, out)
+    if clipless {
+        shade_gbuffer_lanes::<Lanes, true>(gbuffer, tables, lights, out)
+    } else {
+        shade_gbuffer_lanes::<Lanes, false>(gbuffer, tables, lights, out)
+    }
 }
 
 /// The kernel in eight lanes, every operation inlined into this AVX2 function.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn shade_gbuffer_avx2(
+fn shade_gbuffer_avx2<const CLIPLESS: bool>(
     gbuffer: &GBuffer,
     tables: &MaterialTables,
     lights: &[KernelLight],
     out: &mut [[f32; 3]],
 ) -> usize {
-    shade_gbuffer_lanes::<F8>(gbuffer, tables, lights, out)
+    shade_gbuffer_lanes::<F8, CLIPLESS>(gbuffer, tables, lights, out)
 }
 
 /// Primary visibility of one row ([`crate::cpu::visibility_row_keeping`]), compiled for AVX2
@@ -147,7 +160,7 @@ mod tests {
     use crate::camera_ray::{CameraRays, RayRows};
     use crate::cpu::visibility_row;
     use crate::intersect::{RowScratch, SceneGeometry};
-    use polylight::LtcTable;
+    use polylight::{Horizon, LtcTable};
 
     /// The AVX2-compiled visibility against the baseline one over the shipped scenes and a
     /// view from below the floor: the same G-buffer and f64 hits, bit for bit.
@@ -211,20 +224,28 @@ mod tests {
             let rows = RayRows::new(CameraRays::new(&scene.camera, w, h));
             let tables = MaterialTables::new(LtcTable::ggx(), &scene.materials);
             let eye = scene.camera.position;
-            let lights: Vec<_> =
-                scene.lights.iter().filter(|l| l.texture.is_none()).map(|l| KernelLight::new(l, eye)).collect();
             let (mut gbuffer, mut scratch) = (GBuffer::default(), RowScratch::default());
             for y in 0..h {
                 visibility_row(&geometry, &rows, eye, y, w, &mut gbuffer, &mut scratch);
-                let mut portable = vec![[f32::NAN; 3]; w as usize];
-                let mut avx2 = vec![[f32::NAN; 3]; w as usize];
-                let a = shade_gbuffer_on(KernelPath::Portable, &gbuffer, &tables, &lights, &mut portable);
-                let b = shade_gbuffer_on(KernelPath::Avx2, &gbuffer, &tables, &lights, &mut avx2);
-                assert_eq!(a, b, "{name} row {y}: non-finite counts");
-                for (x, (p, q)) in portable.iter().zip(&avx2).enumerate() {
-                    assert_eq!(p.map(f32::to_bits), q.map(f32::to_bits), "{name} pixel ({x}, {y}): {p:?} vs {q:?}");
-                    lit += usize::from(p[0] > 1e-3);
-                    total += 1;
+                // Both horizon treatments: the clipped path and the clipless one.
+                for horizon in [Horizon::Clip, Horizon::SphereApproximation] {
+                    let lights: Vec<_> = scene
+                        .lights
+                        .iter()
+                        .filter(|l| l.texture.is_none())
+                        .map(|l| KernelLight::new(l, eye).with_horizon(horizon))
+                        .collect();
+                    let mut portable = vec![[f32::NAN; 3]; w as usize];
+                    let mut avx2 = vec![[f32::NAN; 3]; w as usize];
+                    let a = shade_gbuffer_on(KernelPath::Portable, &gbuffer, &tables, &lights, &mut portable);
+                    let b = shade_gbuffer_on(KernelPath::Avx2, &gbuffer, &tables, &lights, &mut avx2);
+                    assert_eq!(a, b, "{name} row {y} {horizon:?}: non-finite counts");
+                    for (x, (p, q)) in portable.iter().zip(&avx2).enumerate() {
+                        let at = format!("{name} pixel ({x}, {y}) {horizon:?}");
+                        assert_eq!(p.map(f32::to_bits), q.map(f32::to_bits), "{at}: {p:?} vs {q:?}");
+                        lit += usize::from(p[0] > 1e-3);
+                        total += 1;
+                    }
                 }
             }
         }

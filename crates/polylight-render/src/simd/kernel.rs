@@ -12,11 +12,13 @@
 //! the light), which is the common case, so it is also the fast one.
 
 use super::clip::{EdgeSum, HorizonClip, LtcClipSum, SegmentSink, Tee};
+use super::clipless::sphere_integrals;
 use super::edge::edge_z;
 use super::gbuffer::{GBuffer, MISS};
 use super::lanes::{Lane, MAX_LANES, V3, not};
 use super::light::KernelLight;
 use super::table::MaterialTables;
+use polylight::Horizon;
 use polylight::polygon::MAX_VERTICES;
 
 /// Shades the pixels of `gbuffer` into `out` with the lane type `L` (radiance toward the eye,
@@ -24,8 +26,12 @@ use polylight::polygon::MAX_VERTICES;
 /// Non-finite results are written as 0 and counted; returns the count. `out` holds at least
 /// `gbuffer.len()` pixels; `gbuffer` is padded to whole chunks ([`GBuffer::reset`]). Inlined so that the
 /// caller's target features apply (the AVX2 path of [`super::dispatch`]).
+///
+/// `CLIPLESS` compiles in the sphere approximation for lights that ask for it
+/// ([`KernelLight::horizon`]); without it every light is clipped, and the exact path's code is
+/// what it was (the clipless branch in the light loop cost the exact frame 4%).
 #[inline(always)]
-pub fn shade_gbuffer_lanes<L: Lane>(
+pub fn shade_gbuffer_lanes<L: Lane, const CLIPLESS: bool>(
     gbuffer: &GBuffer,
     tables: &MaterialTables,
     lights: &[KernelLight],
@@ -45,7 +51,7 @@ pub fn shade_gbuffer_lanes<L: Lane>(
         let p = V3 { x: L::load(&px[start..end]), y: L::load(&py[start..end]), z: L::load(&pz[start..end]) };
         let n = V3 { x: L::load(&nx[start..end]), y: L::load(&ny[start..end]), z: L::load(&nz[start..end]) };
         let material = &gbuffer.material[start..start + L::N];
-        let rgb = shade_chunk(p, n, material, tables, lights);
+        let rgb = shade_chunk::<L, CLIPLESS>(p, n, material, tables, lights);
         let finite = (rgb[0].is_finite() & rgb[1].is_finite() & rgb[2].is_finite()).to_bitmask();
         let rgb = [rgb[0].to_lanes(), rgb[1].to_lanes(), rgb[2].to_lanes()];
         let pixels = &mut out[start..len.min(start + L::N)];
@@ -82,7 +88,7 @@ fn any_orthonormal<L: Lane>(n: V3<L>) -> V3<L> {
 /// materials `material` (one per lane, [`MISS`] for none).
 #[inline(always)]
 #[must_use]
-pub fn shade_chunk<L: Lane>(
+pub fn shade_chunk<L: Lane, const CLIPLESS: bool>(
     p: V3<L>,
     n: V3<L>,
     material: &[u32],
@@ -137,30 +143,71 @@ pub fn shade_chunk<L: Lane>(
             continue;
         }
         let vertices = &light.vertices[..light.len];
-        let integrals = match vertices.len() {
-            3 => integrals_n::<_, 3>(&frame, vertices, m_inv, lanes),
-            4 => integrals_n::<_, 4>(&frame, vertices, m_inv, lanes),
-            5 => integrals_n::<_, 5>(&frame, vertices, m_inv, lanes),
-            6 => integrals_n::<_, 6>(&frame, vertices, m_inv, lanes),
-            _ => {
-                let mut local = [V3::default(); MAX_VERTICES];
-                for (v, w) in local.iter_mut().zip(vertices) {
-                    *v = frame.vertex(*w);
-                }
-                integrals(&local[..vertices.len()], m_inv, lanes)
-            }
+        let integrals = if CLIPLESS && light.horizon == Horizon::SphereApproximation {
+            sphere_approximation(&frame, vertices, m_inv, lanes, side)
+        } else {
+            clipped(&frame, vertices, m_inv, lanes, side)
         };
-        let Some((lanes, diffuse, specular)) = integrals else { continue };
-        // Seen from its front (side > 0) a light is counter-clockwise from the origin: flip it.
-        let orientation = side.simd_gt(zero).select(-L::ONE, L::ONE);
-        let diffuse = lanes.select((orientation * diffuse).max(zero), zero);
-        let specular = lanes.select((orientation * specular).max(zero), zero);
+        let Some((_, diffuse, specular)) = integrals else { continue };
         for c in 0..3 {
             let radiance = L::splat(light.radiance[c]);
             rgb[c] += radiance * (diffuse_color[c] * diffuse + specular_albedo[c] * specular);
         }
     }
     rgb
+}
+
+/// Both integrals of a light clipped to the horizon, oriented, in the lanes that see some of it
+/// (zero elsewhere); `None` when none does.
+#[inline(always)]
+fn clipped<L: Lane>(frame: &Frame<L>, vertices: &[[f32; 3]], m_inv: [L; 4], lanes: L, side: L) -> Option<(L, L, L)> {
+    let zero = L::ZERO;
+    let integrals = match vertices.len() {
+        3 => integrals_n::<_, 3>(frame, vertices, m_inv, lanes),
+        4 => integrals_n::<_, 4>(frame, vertices, m_inv, lanes),
+        5 => integrals_n::<_, 5>(frame, vertices, m_inv, lanes),
+        6 => integrals_n::<_, 6>(frame, vertices, m_inv, lanes),
+        _ => {
+            let mut local = [V3::default(); MAX_VERTICES];
+            for (v, w) in local.iter_mut().zip(vertices) {
+                *v = frame.vertex(*w);
+            }
+            integrals(&local[..vertices.len()], m_inv, lanes)
+        }
+    };
+    let (lanes, diffuse, specular) = integrals?;
+    // Seen from its front (side > 0) a light is counter-clockwise from the origin: flip it.
+    let orientation = side.simd_gt(zero).select(-L::ONE, L::ONE);
+    let diffuse = lanes.select((orientation * diffuse).max(zero), zero);
+    let specular = lanes.select((orientation * specular).max(zero), zero);
+    Some((lanes, diffuse, specular))
+}
+
+/// Both integrals of a light by the sphere approximation ([`sphere_integrals`]) in the lanes
+/// that see some vertex above the horizon (zero elsewhere; `None` when none does), as
+/// `cpu::shade_point_with(.., Horizon::SphereApproximation)` computes them.
+#[inline(always)]
+fn sphere_approximation<L: Lane>(
+    frame: &Frame<L>,
+    vertices: &[[f32; 3]],
+    m_inv: [L; 4],
+    lanes: L,
+    side: L,
+) -> Option<(L, L, L)> {
+    let zero = L::ZERO;
+    let mut local = [V3::default(); MAX_VERTICES];
+    let mut any_above = zero;
+    for (v, w) in local.iter_mut().zip(vertices) {
+        *v = frame.vertex(*w);
+        any_above |= v.z.simd_gt(zero);
+    }
+    let lanes = lanes & any_above;
+    if lanes.none() {
+        return None;
+    }
+    let orientation = side.simd_gt(zero).select(-L::ONE, L::ONE);
+    let (diffuse, specular) = sphere_integrals(&local[..vertices.len()], m_inv, orientation);
+    Some((lanes, lanes.select(diffuse, zero), lanes.select(specular, zero)))
 }
 
 /// Each lane's local shading frame `(T1, T2, N)` and its point `R p` in it.

@@ -192,6 +192,13 @@ impl<L: Lane> V3<L> {
         Self { x: L::splat(v[0]), y: L::splat(v[1]), z: L::splat(v[2]) }
     }
 
+    /// Lane-wise `self + other`.
+    #[inline(always)]
+    #[must_use]
+    pub fn plus(self, o: Self) -> Self {
+        Self { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
+    }
+
     /// Lane-wise `self - other`.
     #[inline(always)]
     #[must_use]

@@ -2,6 +2,7 @@
 
 use crate::Light;
 use glam::DVec3;
+use polylight::Horizon;
 use polylight::polygon::MAX_VERTICES;
 
 /// One light in the kernel's units: positions relative to the eye (where f32 is most precise
@@ -21,6 +22,9 @@ pub struct KernelLight {
     pub radiance: [f32; 3],
     /// Emits on both sides.
     pub two_sided: bool,
+    /// How the kernel treats the horizon for this light: clipped (exact), or the sphere
+    /// approximation ([`super::clipless`]).
+    pub horizon: Horizon,
 }
 
 impl KernelLight {
@@ -42,6 +46,13 @@ impl KernelLight {
             plane: normal.dot(centroid) as f32,
             radiance: light.radiance().as_vec3().to_array(),
             two_sided: light.two_sided,
+            horizon: Horizon::Clip,
         }
+    }
+
+    /// The light with the horizon treated by `horizon`.
+    #[must_use]
+    pub fn with_horizon(self, horizon: Horizon) -> Self {
+        Self { horizon, ..self }
     }
 }

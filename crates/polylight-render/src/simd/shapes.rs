@@ -13,44 +13,23 @@ use super::ellipse::ellipse_integrate;
 use super::lanes64::{D, D3, LANES64, M3};
 use super::line::{TubeLanes, line_integral, tube_integrate};
 use super::sphere::sphere_integrate;
-use super::sphere_polygon::sphere_polygon_integral;
 use super::table::MaterialTables;
 use crate::intersect::Hit;
-use crate::{Light, Material, ShapeLight};
+use crate::{Material, ShapeLight};
 use glam::{DMat3, DVec3};
-use polylight::polygon::{MAX_VERTICES, Sides};
+use polylight::polygon::Sides;
 use polylight::shape::Shape;
 
 /// A shape light in world space, prepared once per frame.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Prepared {
-    Tube {
-        p0: DVec3,
-        p1: DVec3,
-        radius: f64,
-        ends: [(DVec3, DVec3, DVec3); 2],
-    },
-    Ellipse {
-        center: DVec3,
-        u: DVec3,
-        v: DVec3,
-        two_sided: bool,
-    },
-    Sphere {
-        center: DVec3,
-        radius: f64,
-    },
-    /// A polygon light under the sphere approximation (world vertices).
-    SpherePolygon {
-        vertices: Box<[DVec3]>,
-        centroid: DVec3,
-        normal: DVec3,
-        two_sided: bool,
-    },
+    Tube { p0: DVec3, p1: DVec3, radius: f64, ends: [(DVec3, DVec3, DVec3); 2] },
+    Ellipse { center: DVec3, u: DVec3, v: DVec3, two_sided: bool },
+    Sphere { center: DVec3, radius: f64 },
 }
 
 /// A shape light ready for [`shade_shape_row`].
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LaneShapeLight {
     shape: Prepared,
     radiance: DVec3,
@@ -75,16 +54,6 @@ impl LaneShapeLight {
             },
             Shape::Sphere(s) => Prepared::Sphere { center: s.center(), radius: s.radius() },
         };
-        Self { shape, radiance: light.radiance() }
-    }
-
-    /// Prepares an untextured polygon light for the sphere approximation
-    /// ([`polylight::Horizon::SphereApproximation`]: `cpu::shade_point_with` in f64 lanes).
-    #[must_use]
-    pub fn sphere_polygon(light: &Light) -> Self {
-        let vertices: Box<[DVec3]> = light.vertices.iter().take(MAX_VERTICES).copied().collect();
-        let centroid = vertices.iter().copied().sum::<DVec3>() / vertices.len().max(1) as f64;
-        let shape = Prepared::SpherePolygon { vertices, centroid, normal: light.normal(), two_sided: light.two_sided };
         Self { shape, radiance: light.radiance() }
     }
 }
@@ -138,27 +107,6 @@ fn integrals(light: &Prepared, points: &PointLanes) -> (D, D) {
         Prepared::Sphere { center, radius } => {
             let c = points.point(center);
             (sphere_integrate(c, radius, &points.m_inv, false), sphere_integrate(c, radius, &identity, true))
-        }
-        Prepared::SpherePolygon { ref vertices, centroid, normal, two_sided } => {
-            let mut local = [D3::default(); MAX_VERTICES];
-            let mut any_above = D::ZERO;
-            for (l, w) in local.iter_mut().zip(vertices) {
-                *l = points.point(*w);
-                any_above |= l.z.simd_gt(D::ZERO);
-            }
-            // `Polygon::scaled_origin_side`'s sign: positive where the point is in front.
-            let side = points.position.minus(D3::splat(centroid)).dot(D3::splat(normal));
-            let faces = if two_sided { side.simd_ne(D::ZERO) } else { side.simd_gt(D::ZERO) };
-            // Behind a one-sided light, in its plane, or wholly below the horizon: exactly 0.
-            let lit = any_above & faces;
-            if lit.none() {
-                return (D::ZERO, D::ZERO);
-            }
-            let orientation = side.simd_gt(D::ZERO).select(-D::ONE, D::ONE);
-            let local = &local[..vertices.len()];
-            let specular = sphere_polygon_integral(local, &points.m_inv, orientation);
-            let diffuse = sphere_polygon_integral(local, &identity, orientation);
-            (lit.select(specular, D::ZERO), lit.select(diffuse, D::ZERO))
         }
     }
 }
