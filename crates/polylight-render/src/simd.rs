@@ -7,6 +7,9 @@
 //!   [`polylight::LtcTable::lookup`].
 //! - [`clip`]: horizon clipping of a streamed contour without per-lane branches.
 //! - [`edge`]: the fast edge integral.
+//! - [`clipless`]: the sphere approximation of the horizon instead of clipping
+//!   ([`polylight::Horizon::SphereApproximation`], lights marked by
+//!   [`KernelLight::with_horizon`]).
 //! - [`kernel`]: the shading of a G-buffer by every light, generic over the lane type
 //!   ([`lanes::Lane`]: `wide::f32x4` in the portable build, AVX registers on the AVX2 path), and
 //!   [`dispatch`]: the run-time choice between the two.

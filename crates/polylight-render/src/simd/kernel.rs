@@ -6,7 +6,9 @@
 //! - diffuse: the light clipped to `z >= 0`, its form factor;
 //! - specular: the light clipped to the true horizon, transformed by `M^-1`, clipped again,
 //!   its form factor (Heitz et al. 2016, eq. 10, with the horizon clip of
-//!   `polylight::polygon::transformed_form_factor(.., clip_horizon_first = true)`).
+//!   `polylight::polygon::transformed_form_factor(.., clip_horizon_first = true)`);
+//! - or, for a light marked with the sphere approximation, both unclipped vector form factors
+//!   through the clipped cap ([`super::clipless`]).
 //!
 //! Lanes never branch: the branches are on whole chunks (no lane needs clipping, no lane sees
 //! the light), which is the common case, so it is also the fast one.
