@@ -1,8 +1,9 @@
 //! `polylight render`: render a scene to EXR or PNG.
 
 use anyhow::{Context, Result};
+use polylight::Horizon;
 use polylight_gpu::{GpuError, GpuRenderer};
-use polylight_render::{HdrImage, ImageFormat, Scene, render_cpu, write_image};
+use polylight_render::{HdrImage, ImageFormat, Scene, render_cpu_with, write_image};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -15,6 +16,26 @@ pub enum Backend {
     Gpu,
     /// The CPU ray caster with LTC shading.
     Cpu,
+}
+
+/// How polygon lights meet the surface's horizon (`polylight::Horizon`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum HorizonArg {
+    /// Clip each light to the horizon (exact).
+    #[default]
+    Clip,
+    /// The sphere approximation: no clipping, the unclipped vector form factor through the
+    /// horizon-clipped cap (Heitz and Hill 2017).
+    Sphere,
+}
+
+impl From<HorizonArg> for Horizon {
+    fn from(h: HorizonArg) -> Self {
+        match h {
+            HorizonArg::Clip => Horizon::Clip,
+            HorizonArg::Sphere => Horizon::SphereApproximation,
+        }
+    }
 }
 
 /// Arguments of `polylight render`.
@@ -35,13 +56,23 @@ pub struct RenderArgs {
     /// Image height in pixels.
     #[arg(long, default_value_t = 720, value_parser = clap::value_parser!(u32).range(1..=16384))]
     height: u32,
+    /// Horizon treatment of polygon lights (both renderers; shape lights keep their own).
+    #[arg(long, value_enum, default_value_t = HorizonArg::Clip)]
+    horizon: HorizonArg,
 }
 
 impl RenderArgs {
     /// The built-in default job (`polylight` with no arguments): the default scene at 1280x720
     /// to `polylight.png`, on the best available backend.
     pub fn default_job() -> Self {
-        Self { scene: None, out: PathBuf::from("polylight.png"), backend: None, width: 1280, height: 720 }
+        Self {
+            scene: None,
+            out: PathBuf::from("polylight.png"),
+            backend: None,
+            width: 1280,
+            height: 720,
+            horizon: HorizonArg::Clip,
+        }
     }
 }
 
@@ -52,6 +83,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
         Some(path) => Scene::load(path)?,
         None => Scene::default_scene(),
     };
+    let horizon = Horizon::from(args.horizon);
     let gpu = match args.backend {
         Some(Backend::Cpu) => None,
         Some(Backend::Gpu) => Some(GpuRenderer::new().context("--backend gpu")?),
@@ -68,6 +100,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
         },
     };
     let start = Instant::now();
+    let gpu = gpu.map(|g| g.with_horizon(horizon));
     let (image, non_finite_pixels, device) = match &gpu {
         Some(gpu) => {
             eprintln!("polylight: rendering on the GPU ({}, {:?})", gpu.adapter_name(), gpu.backend());
@@ -77,7 +110,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
             (render.image, render.non_finite_pixels, "the GPU")
         }
         None => {
-            let render = render_cpu(&scene, args.width, args.height);
+            let render = render_cpu_with(&scene, args.width, args.height, horizon);
             (render.image, render.non_finite_pixels, "the CPU")
         }
     };

@@ -100,3 +100,62 @@ fn no_arguments_renders_the_default_scene() {
     let image = image::open(&png).expect("polylight.png is a readable PNG");
     assert_eq!((image.width(), image.height()), (1280, 720));
 }
+
+/// `--horizon sphere` renders the sphere approximation (the CPU's `render_cpu_with`, bit for
+/// bit through the f32 EXR), `--horizon clip` the exact image, and the two differ.
+#[test]
+fn horizon_option_picks_the_treatment_on_the_cpu() {
+    use polylight::Horizon;
+    use polylight_render::image_in::read_linear_image;
+    use polylight_render::{Scene, render_cpu_with};
+    let dir = TempDir::new("horizon");
+    let mut images = Vec::new();
+    for (arg, horizon) in [("clip", Horizon::Clip), ("sphere", Horizon::SphereApproximation)] {
+        let file = dir.path(&format!("{arg}.exr"));
+        let args = ["--backend", "cpu", "--width", "64", "--height", "36", "--horizon", arg];
+        let out = render(&[&args[..], &["--out", file.to_str().unwrap()]].concat(), dir.dir());
+        assert!(out.status.success(), "{arg}: {}", stderr(&out));
+        let got = read_linear_image(&file).unwrap_or_else(|e| panic!("{e}"));
+        let want = render_cpu_with(&Scene::default_scene(), 64, 36, horizon).image;
+        let want: Vec<[f64; 3]> = want.pixels.iter().map(|p| p.map(f64::from)).collect();
+        assert_eq!(got.rgb, want, "--horizon {arg}");
+        images.push(got.rgb);
+    }
+    assert_ne!(images[0], images[1], "the two treatments gave the same image");
+    let out = render(&["--backend", "cpu", "--width", "8", "--height", "8", "--horizon", "none"], dir.dir());
+    assert!(!out.status.success() && stderr(&out).contains("--horizon"), "{}", stderr(&out));
+}
+
+/// `--horizon sphere` on the GPU: the WGSL sphere mode, which differs from the exact image and
+/// stays within 1% (mean relative, over pixels brighter than 1e-3) of the CPU's sphere mode
+/// (`polylight-gpu`'s parity tests bound it per pixel). Skipped without an adapter, as above.
+#[test]
+fn horizon_option_reaches_the_gpu() {
+    use polylight_render::image_in::read_linear_image;
+    let dir = TempDir::new("horizon_gpu");
+    let mut images = Vec::new();
+    for (backend, arg) in [("gpu", "clip"), ("gpu", "sphere"), ("cpu", "sphere")] {
+        let file = dir.path(&format!("{backend}_{arg}.exr"));
+        let args = ["--backend", backend, "--width", "64", "--height", "36", "--horizon", arg];
+        let out = render(&[&args[..], &["--out", file.to_str().unwrap()]].concat(), dir.dir());
+        if !out.status.success() && backend == "gpu" {
+            assert!(std::env::var("POLYLIGHT_REQUIRE_GPU").as_deref() != Ok("1"), "{}", stderr(&out));
+            eprintln!("horizon_option_reaches_the_gpu: skipped, no GPU adapter");
+            return;
+        }
+        assert!(out.status.success(), "{backend} {arg}: {}", stderr(&out));
+        images.push(read_linear_image(&file).unwrap_or_else(|e| panic!("{e}")).rgb);
+    }
+    assert_ne!(images[0], images[1], "the GPU gave the exact image for --horizon sphere");
+    let (mut sum, mut count) = (0.0, 0);
+    for (g, c) in images[1].iter().zip(&images[2]) {
+        for k in 0..3 {
+            if c[k] > 1e-3 {
+                sum += (g[k] - c[k]).abs() / c[k];
+                count += 1;
+            }
+        }
+    }
+    let mean = sum / f64::from(count.max(1));
+    assert!(count > 1000 && mean < 0.01, "GPU vs CPU sphere mode: mean relative difference {mean:.2e} over {count}");
+}
