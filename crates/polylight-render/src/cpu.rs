@@ -115,7 +115,7 @@ fn render(
         Others { scene, table: LtcTable::ggx(), tables: &tables, materials: &shape_materials, shapes: &shapes };
     let scalar_only = has_scalar_only_lights(scene);
     let shading = RowShading { tables: &tables, lights: &lights, others: &others, scalar_only };
-    let (eye, scalar_only) = (scene.camera.position, shading.scalar_only);
+    let eye = scene.camera.position;
     // Every pixel is written below (each row is shaded whole), so a recycled image serves.
     let spare = cache.as_mut().and_then(|c| c.take_spare(width, height));
     let mut image = spare.unwrap_or_else(|| HdrImage::black(width, height));

@@ -150,7 +150,7 @@ pub fn shade_chunk<L: Lane, const CLIPLESS: bool>(
         } else {
             clipped(&frame, vertices, m_inv, lanes, side)
         };
-        let Some((_, diffuse, specular)) = integrals else { continue };
+        let Some((diffuse, specular)) = integrals else { continue };
         for c in 0..3 {
             let radiance = L::splat(light.radiance[c]);
             rgb[c] += radiance * (diffuse_color[c] * diffuse + specular_albedo[c] * specular);
@@ -159,10 +159,17 @@ pub fn shade_chunk<L: Lane, const CLIPLESS: bool>(
     rgb
 }
 
-/// Both integrals of a light clipped to the horizon, oriented, in the lanes that see some of it
-/// (zero elsewhere); `None` when none does.
+/// Seen from its front (`side > 0`) a light is counter-clockwise from the origin: -1 there
+/// flips its contour integrals, 1 elsewhere.
 #[inline(always)]
-fn clipped<L: Lane>(frame: &Frame<L>, vertices: &[[f32; 3]], m_inv: [L; 4], lanes: L, side: L) -> Option<(L, L, L)> {
+fn orientation<L: Lane>(side: L) -> L {
+    side.simd_gt(L::ZERO).select(-L::ONE, L::ONE)
+}
+
+/// Both integrals (diffuse, specular) of a light clipped to the horizon, oriented, in the lanes
+/// that see some of it (zero elsewhere); `None` when none does.
+#[inline(always)]
+fn clipped<L: Lane>(frame: &Frame<L>, vertices: &[[f32; 3]], m_inv: [L; 4], lanes: L, side: L) -> Option<(L, L)> {
     let zero = L::ZERO;
     let integrals = match vertices.len() {
         3 => integrals_n::<_, 3>(frame, vertices, m_inv, lanes),
@@ -178,14 +185,13 @@ fn clipped<L: Lane>(frame: &Frame<L>, vertices: &[[f32; 3]], m_inv: [L; 4], lane
         }
     };
     let (lanes, diffuse, specular) = integrals?;
-    // Seen from its front (side > 0) a light is counter-clockwise from the origin: flip it.
-    let orientation = side.simd_gt(zero).select(-L::ONE, L::ONE);
+    let orientation = orientation(side);
     let diffuse = lanes.select((orientation * diffuse).max(zero), zero);
     let specular = lanes.select((orientation * specular).max(zero), zero);
-    Some((lanes, diffuse, specular))
+    Some((diffuse, specular))
 }
 
-/// Both integrals of a light by the sphere approximation ([`sphere_integrals`]) in the lanes
+/// Both integrals (diffuse, specular) of a light by the sphere approximation ([`sphere_integrals`]) in the lanes
 /// that see some vertex above the horizon (zero elsewhere; `None` when none does), as
 /// `cpu::shade_point_with(.., Horizon::SphereApproximation)` computes them.
 #[inline(always)]
@@ -195,7 +201,7 @@ fn sphere_approximation<L: Lane>(
     m_inv: [L; 4],
     lanes: L,
     side: L,
-) -> Option<(L, L, L)> {
+) -> Option<(L, L)> {
     let zero = L::ZERO;
     let mut local = [V3::default(); MAX_VERTICES];
     let mut any_above = zero;
@@ -207,9 +213,8 @@ fn sphere_approximation<L: Lane>(
     if lanes.none() {
         return None;
     }
-    let orientation = side.simd_gt(zero).select(-L::ONE, L::ONE);
-    let (diffuse, specular) = sphere_integrals(&local[..vertices.len()], m_inv, orientation);
-    Some((lanes, lanes.select(diffuse, zero), lanes.select(specular, zero)))
+    let (diffuse, specular) = sphere_integrals(&local[..vertices.len()], m_inv, orientation(side));
+    Some((lanes.select(diffuse, zero), lanes.select(specular, zero)))
 }
 
 /// Each lane's local shading frame `(T1, T2, N)` and its point `R p` in it.
