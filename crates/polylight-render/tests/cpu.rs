@@ -502,6 +502,55 @@ mod kernel {
         assert!(straddling > 500 && below > 200 && lit > 1500 && non_convex > 1000, "{straddling} {below} {lit}");
     }
 
+    /// Small lights far away (1 to 5 cm across, 1 to 8 m off, 20 to 1600 times their size,
+    /// fully above the horizon and lit from the front): the kernel within 2e-3 of
+    /// `shade_point`, relative to the result. Each edge term is of order `s / d` and their sum
+    /// `(s / d)^2`, so a direction error per vertex is amplified by `d / s`: from the edge vectors
+    /// and one rounded image of the centroid (`integrals_n`) the kernel loses about
+    /// `2^-24 d / s` (1e-4 at the far end), and measured at most 6.4e-4 over these 400; from two
+    /// rounded unit vectors per edge it lost `2^-24 (d / s)^2`, measured up to 5.6e-2, failing
+    /// this test (1.1e-2 at its config 6).
+    #[test]
+    fn small_far_lights_keep_their_relative_accuracy() {
+        let mut rng = Rng(11);
+        let eye = DVec3::new(0.3, 1.7, 5.0);
+        let mut worst = 0.0f64;
+        for i in 0..400 {
+            let material = (rng.range(0.05, 1.0), rng.next(), DVec3::new(rng.next(), rng.next(), rng.next()));
+            let p = rng.unit() * rng.range(0.5, 5.0);
+            let v = -p.normalize();
+            let (u1, u2) = v.any_orthonormal_pair();
+            let (phi, theta) = (rng.range(0.0, std::f64::consts::TAU), rng.range(0.0, 1.3));
+            let n = v * theta.cos() + (u1 * phi.cos() + u2 * phi.sin()) * theta.sin();
+            // The light's direction: at least 10 degrees above the horizon.
+            let (t1, t2) = n.any_orthonormal_pair();
+            let (light_phi, light_theta) = (rng.range(0.0, std::f64::consts::TAU), rng.range(0.0, 1.39));
+            let towards = n * light_theta.cos() + (t1 * light_phi.cos() + t2 * light_phi.sin()) * light_theta.sin();
+            let centre = p + towards * rng.range(1.0, 8.0);
+            let size = rng.range(0.005, 0.025);
+            // Facing the point, tilted up to 45 degrees, wound counter-clockwise from its front.
+            let facing = (-towards + rng.unit() * 0.7).normalize();
+            let (a1, a2) = facing.any_orthonormal_pair();
+            let count = 3 + i % 6;
+            let vertices: Vec<DVec3> = (0..count)
+                .map(|k| {
+                    let angle = std::f64::consts::TAU * k as f64 / count as f64;
+                    eye + centre + (a1 * angle.cos() + a2 * angle.sin()) * size
+                })
+                .collect();
+            let scene = scene_with(material, vec![(vertices, true)]);
+            let hit = Hit { t: p.length(), position: eye + p, normal: n, material: 0 };
+            let want = shade_point(&scene, LtcTable::ggx(), &hit, eye);
+            assert!(want.min_element() > 0.0, "config {i}: the light is lit and above the horizon");
+            let (got, non_finite) = kernel(&scene, &[Some(hit)], eye);
+            assert_eq!(non_finite, 0);
+            let relative = ((got[0] - want).abs() / want).max_element();
+            assert!(relative < 2e-3, "config {i}: kernel {} vs shade_point {want}: {relative:.2e}", got[0]);
+            worst = worst.max(relative);
+        }
+        println!("worst relative error {worst:.2e}");
+    }
+
     /// The per-material table equals `LtcTable::lookup` bit for bit, in every lane, including
     /// out-of-range and NaN inputs.
     #[test]

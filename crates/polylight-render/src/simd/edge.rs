@@ -41,3 +41,24 @@ pub fn edge_z<L: Lane>(a: V3<L>, b: V3<L>) -> L {
     let far = L::splat(0.5) / sin2.sqrt() - v;
     cross_z * positive.select(v, far)
 }
+
+/// [`edge_z`] of the directions of `a` and `b = a + e`, from the edge vector `e` and
+/// `inverse = 1 / (|a| |b|)`: `(a x b).z = (a x e).z`, accurate when `e` is (a difference of
+/// small offsets), where `a x b` of two nearly parallel vectors would cancel to the rounding of
+/// `a` and `b`. The same fit and obtuse branch as [`edge_z`].
+#[inline(always)]
+#[must_use]
+pub fn edge_z_along<L: Lane>(a: V3<L>, b: V3<L>, e: V3<L>, inverse: L) -> L {
+    let cross_z = (a.x * e.y - a.y * e.x) * inverse;
+    let x = a.dot(b) * inverse;
+    let v = theta_over_sin_fit(x.abs());
+    let positive = x.simd_gt(L::ZERO);
+    if positive.all() {
+        return cross_z * v;
+    }
+    let cross_x = (a.y * e.z - a.z * e.y) * inverse;
+    let cross_y = (a.z * e.x - a.x * e.z) * inverse;
+    let sin2 = (cross_x * cross_x + cross_y * cross_y + cross_z * cross_z).max(L::splat(1e-7));
+    let far = L::splat(0.5) / sin2.sqrt() - v;
+    cross_z * positive.select(v, far)
+}

@@ -7,15 +7,18 @@
 //! - specular: the light clipped to the true horizon, transformed by `M^-1`, clipped again,
 //!   its form factor (Heitz et al. 2016, eq. 10, with the horizon clip of
 //!   `polylight::polygon::transformed_form_factor(.., clip_horizon_first = true)`);
+//! - for each light and aligned group of 8 pixels, one of two forms of the same sums: from
+//!   unit vectors when the light is near (within 16 times its radius), from edge vectors,
+//!   accurate for small far lights, otherwise (`integrals_far`);
 //! - or, for a light marked with the sphere approximation, both unclipped vector form factors
 //!   through the clipped cap ([`super::clipless`]).
 //!
 //! Lanes never branch: the branches are on whole chunks (no lane needs clipping, no lane sees
 //! the light), which is the common case, so it is also the fast one.
 
-use super::clip::{EdgeSum, HorizonClip, LtcClipSum, SegmentSink, Tee};
+use super::clip::{EdgeSum, HorizonClip, LtcClipSum, Tee};
 use super::clipless::sphere_integrals;
-use super::edge::edge_z;
+use super::edge::{edge_z, edge_z_along};
 use super::gbuffer::{GBuffer, MISS};
 use super::lanes::{Lane, MAX_LANES, V3, not};
 use super::light::KernelLight;
@@ -53,7 +56,15 @@ pub fn shade_gbuffer_lanes<L: Lane, const CLIPLESS: bool>(
         let p = V3 { x: L::load(&px[start..end]), y: L::load(&py[start..end]), z: L::load(&pz[start..end]) };
         let n = V3 { x: L::load(&nx[start..end]), y: L::load(&ny[start..end]), z: L::load(&nz[start..end]) };
         let material = &gbuffer.material[start..start + L::N];
-        let rgb = shade_chunk::<L, CLIPLESS>(p, n, material, tables, lights);
+        // The aligned 8 pixels this chunk belongs to (one chunk of 8 lanes, two of 4), whose
+        // positions choose each light's form ([`FAR`]) alike on every path.
+        let mut group = [V3::default(); 2];
+        let group_start = start - start % 8;
+        for (k, g) in group.iter_mut().enumerate().take(8 / L::N) {
+            let (from, to) = (group_start + k * L::N, group_start + (k + 1) * L::N);
+            *g = V3 { x: L::load(&px[from..to]), y: L::load(&py[from..to]), z: L::load(&pz[from..to]) };
+        }
+        let rgb = shade_chunk::<L, CLIPLESS>(p, n, material, &group[..8 / L::N], tables, lights);
         let finite = (rgb[0].is_finite() & rgb[1].is_finite() & rgb[2].is_finite()).to_bitmask();
         let rgb = [rgb[0].to_lanes(), rgb[1].to_lanes(), rgb[2].to_lanes()];
         let pixels = &mut out[start..len.min(start + L::N)];
@@ -87,13 +98,15 @@ fn any_orthonormal<L: Lane>(n: V3<L>) -> V3<L> {
 }
 
 /// Radiance of a chunk of pixels at eye-relative positions `p` with unit normals `n` and
-/// materials `material` (one per lane, [`MISS`] for none).
+/// materials `material` (one per lane, [`MISS`] for none); `group` holds the positions of the
+/// aligned 8 pixels the chunk belongs to (itself included).
 #[inline(always)]
 #[must_use]
 pub fn shade_chunk<L: Lane, const CLIPLESS: bool>(
     p: V3<L>,
     n: V3<L>,
     material: &[u32],
+    group: &[V3<L>],
     tables: &MaterialTables,
     lights: &[KernelLight],
 ) -> [L; 3] {
@@ -144,11 +157,10 @@ pub fn shade_chunk<L: Lane, const CLIPLESS: bool>(
         if lanes.none() {
             continue;
         }
-        let vertices = &light.vertices[..light.len];
         let integrals = if CLIPLESS && light.horizon == Horizon::SphereApproximation {
-            sphere_approximation(&frame, vertices, m_inv, lanes, side)
+            sphere_approximation(&frame, &light.vertices[..light.len], m_inv, lanes, side)
         } else {
-            clipped(&frame, vertices, m_inv, lanes, side)
+            clipped(&frame, light, m_inv, lanes, side, is_far(group, light))
         };
         let Some((diffuse, specular)) = integrals else { continue };
         for c in 0..3 {
@@ -169,20 +181,24 @@ fn orientation<L: Lane>(side: L) -> L {
 /// Both integrals (diffuse, specular) of a light clipped to the horizon, oriented, in the lanes
 /// that see some of it (zero elsewhere); `None` when none does.
 #[inline(always)]
-fn clipped<L: Lane>(frame: &Frame<L>, vertices: &[[f32; 3]], m_inv: [L; 4], lanes: L, side: L) -> Option<(L, L)> {
+fn clipped<L: Lane>(
+    frame: &Frame<L>,
+    light: &KernelLight,
+    m_inv: [L; 4],
+    lanes: L,
+    side: L,
+    far: bool,
+) -> Option<(L, L)> {
     let zero = L::ZERO;
-    let integrals = match vertices.len() {
-        3 => integrals_n::<_, 3>(frame, vertices, m_inv, lanes),
-        4 => integrals_n::<_, 4>(frame, vertices, m_inv, lanes),
-        5 => integrals_n::<_, 5>(frame, vertices, m_inv, lanes),
-        6 => integrals_n::<_, 6>(frame, vertices, m_inv, lanes),
-        _ => {
-            let mut local = [V3::default(); MAX_VERTICES];
-            for (v, w) in local.iter_mut().zip(vertices) {
-                *v = frame.vertex(*w);
-            }
-            integrals(&local[..vertices.len()], m_inv, lanes)
-        }
+    let integrals = match (light.len, far) {
+        (3, false) => integrals_near::<_, 3>(frame, light, 3, m_inv, lanes),
+        (4, false) => integrals_near::<_, 4>(frame, light, 4, m_inv, lanes),
+        (5, false) => integrals_near::<_, 5>(frame, light, 5, m_inv, lanes),
+        (6, false) => integrals_near::<_, 6>(frame, light, 6, m_inv, lanes),
+        (count, false) => integrals_near::<_, MAX_VERTICES>(frame, light, count, m_inv, lanes),
+        (3, true) => integrals_far::<_, 3>(frame, light, 3, m_inv, lanes),
+        (4, true) => integrals_far::<_, 4>(frame, light, 4, m_inv, lanes),
+        (count, true) => integrals_far::<_, MAX_VERTICES>(frame, light, count, m_inv, lanes),
     };
     let (lanes, diffuse, specular) = integrals?;
     let orientation = orientation(side);
@@ -234,20 +250,13 @@ impl<L: Lane> Frame<L> {
         let w = V3::splat(w);
         V3 { x: self.t1.dot(w) - self.p_local.x, y: self.t2.dot(w) - self.p_local.y, z: self.n.dot(w) - self.p_local.z }
     }
-}
 
-/// Both integrals of a `count`-gon (vertex `k` is `local[k]`) in `lanes`, and the lanes that
-/// see some of it above the horizon (`None` when none does: exactly 0, as in the scalar path).
-#[inline(always)]
-fn integrals<L: Lane>(local: &[V3<L>], m_inv: [L; 4], lanes: L) -> Option<(L, L, L)> {
-    let (any_above, all_in) = horizon_masks(local);
-    let lanes = lanes & any_above;
-    if lanes.none() {
-        return None;
+    /// The world-space direction or offset `o` in each lane's local frame: `R o`.
+    #[inline(always)]
+    fn rotate(&self, o: [f32; 3]) -> V3<L> {
+        let o = V3::splat(o);
+        V3 { x: self.t1.dot(o), y: self.t2.dot(o), z: self.n.dot(o) }
     }
-    let (diffuse, specular) =
-        if (all_in | not(lanes)).all() { above_horizon(local, m_inv, lanes) } else { crossing_horizon(local, m_inv) };
-    Some((lanes, diffuse, specular))
 }
 
 /// The lanes where some vertex is above the horizon (`z > 0`), and where all are on or above it.
@@ -261,107 +270,231 @@ fn horizon_masks<L: Lane>(local: &[V3<L>]) -> (L, L) {
     (any_above, all_in)
 }
 
-/// [`integrals`] for an `N`-gon known at compile time: each vertex computed once.
+/// Lights whose every pixel of a group of 8 is within `FAR` times their radius of their
+/// centroid take [`integrals_near`]; the others [`integrals_far`]. Nearer, the near form's
+/// `2^-24 (d / s)^2` is below `2^-24 FAR^2` (1.5e-5), for about 0.85x the far form's time
+/// (`shade_1080p/quads_16`). Decided per aligned group of 8 pixels, not per chunk, so that a
+/// pixel's form, and its bits, do not depend on the lane width.
+const FAR: f32 = 16.0;
+
+/// Whether some position of `group` is farther than [`FAR`] times `light`'s radius from its
+/// centroid.
 #[inline(always)]
-fn integrals_n<L: Lane, const N: usize>(
+fn is_far<L: Lane>(group: &[V3<L>], light: &KernelLight) -> bool {
+    let centroid = V3::splat(light.centroid);
+    let limit = L::splat((FAR * light.radius) * (FAR * light.radius));
+    let mut far = false;
+    for p in group {
+        let d = centroid.minus(*p);
+        far |= d.dot(d).simd_gt(limit).any();
+    }
+    far
+}
+
+/// [`integrals_far`] for lights near every pixel of the group: each vertex relative to the
+/// pixel directly (`R w - R p`), its unit direction and unit image, no edge vectors.
+#[inline(always)]
+fn integrals_near<L: Lane, const N: usize>(
     frame: &Frame<L>,
-    world: &[[f32; 3]],
+    light: &KernelLight,
+    count: usize,
     m_inv: [L; 4],
     lanes: L,
 ) -> Option<(L, L, L)> {
     let mut vertices = [V3::default(); N];
-    for (v, w) in vertices.iter_mut().zip(world) {
+    for (v, w) in vertices.iter_mut().zip(&light.vertices[..count]) {
         *v = frame.vertex(*w);
     }
-    let (any_above, all_in) = horizon_masks(&vertices);
+    let vertices = &vertices[..count];
+    let (any_above, all_in) = horizon_masks(vertices);
     let lanes = lanes & any_above;
     if lanes.none() {
         return None;
     }
     let (diffuse, specular) = if (all_in | not(lanes)).all() {
-        above_horizon_n(vertices, m_inv, lanes)
+        above_horizon_near::<L, N>(vertices, m_inv, lanes)
     } else {
-        crossing_horizon(&vertices, m_inv)
+        crossing_horizon(vertices, m_inv)
     };
     Some((lanes, diffuse, specular))
 }
 
-/// Both integrals of a `count`-gon (vertex `k` is `local[k]`) entirely above the horizon in
-/// every lane that counts (`lanes`): no first clip, each vertex normalised once. The specular
-/// sum assumes the image under `M^-1` is above the plane too and is redone with the clip when
-/// it is not.
+/// Both integrals of a polygon entirely above the horizon in every lane that counts (`lanes`),
+/// from each vertex's unit direction and unit image (each computed once). The specular sum
+/// assumes the image under `M^-1` is above the plane too and is clipped when it is not (both
+/// forms give a lane the same bits: the clip passes unclipped segments through).
 #[inline(always)]
-fn above_horizon<L: Lane>(local: &[V3<L>], m_inv: [L; 4], lanes: L) -> (L, L) {
-    let count = local.len();
+fn above_horizon_near<L: Lane, const N: usize>(vertices: &[V3<L>], m_inv: [L; 4], lanes: L) -> (L, L) {
+    let count = vertices.len();
     let ltc = LtcClipSum::new(m_inv);
-    let first = local[0];
-    let (first_unit, first_image) = (first.normalize_or_zero(), ltc.transform(first));
-    let first_image_unit = first_image.normalize_or_zero();
-    let (mut unit, mut image_unit) = (first_unit, first_image_unit);
-    let mut image_in = first_image.z.simd_ge(L::ZERO);
-    let (mut diffuse, mut specular) = (L::ZERO, L::ZERO);
-    for k in 1..=count {
-        // Past the last vertex, the first closes the contour.
-        let (next_unit, next_image_unit) = match local.get(k) {
-            None => (first_unit, first_image_unit),
-            Some(&v) => {
-                let image = ltc.transform(v);
-                image_in &= image.z.simd_ge(L::ZERO);
-                (v.normalize_or_zero(), image.normalize_or_zero())
-            }
-        };
-        diffuse += edge_z(unit, next_unit);
-        specular += edge_z(image_unit, next_image_unit);
-        (unit, image_unit) = (next_unit, next_image_unit);
+    let mut images = [V3::default(); N];
+    let mut image_in = L::ALL;
+    for (image, v) in images.iter_mut().zip(vertices) {
+        *image = ltc.transform(*v);
+        image_in &= image.z.simd_ge(L::ZERO);
+    }
+    let images = &images[..count];
+    let mut units = [V3::default(); N];
+    for (unit, v) in units.iter_mut().zip(vertices) {
+        *unit = v.normalize_or_zero();
+    }
+    let mut diffuse = L::ZERO;
+    for k in 0..count {
+        diffuse += edge_z(units[k], units[next(k, count)]);
     }
     if !(image_in | not(lanes)).all() {
         let mut ltc = ltc;
         for k in 0..count {
-            ltc.segment(local[k], local[(k + 1) % count], L::ALL);
+            ltc.transformed_segment(images[k], images[next(k, count)], L::ALL);
         }
-        specular = ltc.finish();
+        return (diffuse, ltc.finish());
+    }
+    for (unit, v) in units.iter_mut().zip(images) {
+        *unit = v.normalize_or_zero();
+    }
+    let mut specular = L::ZERO;
+    for k in 0..count {
+        specular += edge_z(units[k], units[next(k, count)]);
     }
     (diffuse, specular)
 }
 
-/// [`above_horizon`] for an `N`-gon known at compile time (its vertices given): each vertex's unit direction and
-/// unit image computed once into arrays, then the edges summed, so the compiler can keep the
-/// vertex pass and the edge pass free of each other's registers.
+/// Both integrals of the first `count` vertices of `light` (`count == N` for polygons unrolled
+/// at compile time, `N = MAX_VERTICES` for the others) in `lanes`, and the lanes that see some
+/// of it above the horizon (`None` when none does: exactly 0, as in the scalar path); the form
+/// for lights far from the pixels compared with their size `s`.
+///
+/// Vertex `k` is `base + R o_k`: the centroid relative to each pixel in its local frame plus
+/// the vertex's rotated offset from it, and edge `k` is `R o_(k+1) - R o_k`, a difference of
+/// small numbers, exact to f32 rounding of `s`. The edge terms (each of order `s / d` at
+/// distance `d`) cancel to a sum of order `(s / d)^2`; a vertex's rounding (`2^-24 d`) moves
+/// a term by `2^-24 s / d` when its cross product is taken with the edge vector
+/// ([`edge_z_along`]), so the sum keeps a relative error of about `2^-24 d / s`. From two
+/// rounded unit vectors, as [`integrals_near`] does, it is `2^-24 (d / s)^2`: 1% for the `tiny`
+/// scene's 2 cm light 1.5 m away, up to 5.6e-2 in `tests/cpu.rs`
+/// (`small_far_lights_keep_their_relative_accuracy`). Lanes where the light crosses the
+/// horizon still take the clipped unit-vector form ([`crossing_horizon`]).
 #[inline(always)]
-fn above_horizon_n<L: Lane, const N: usize>(vertices: [V3<L>; N], m_inv: [L; 4], lanes: L) -> (L, L) {
+fn integrals_far<L: Lane, const N: usize>(
+    frame: &Frame<L>,
+    light: &KernelLight,
+    count: usize,
+    m_inv: [L; 4],
+    lanes: L,
+) -> Option<(L, L, L)> {
+    let base = frame.vertex(light.centroid);
+    let mut rotated = [V3::default(); N];
+    for (r, o) in rotated.iter_mut().zip(&light.offsets[..count]) {
+        *r = frame.rotate(*o);
+    }
+    let mut vertices = [V3::default(); N];
+    for (v, r) in vertices.iter_mut().zip(&rotated[..count]) {
+        *v = base.plus(*r);
+    }
+    let vertices = &vertices[..count];
+    let (any_above, all_in) = horizon_masks(vertices);
+    let lanes = lanes & any_above;
+    if lanes.none() {
+        return None;
+    }
+    // A lane's result must not depend on its chunk's other lanes (the AVX2 and portable paths
+    // chunk pixels by 8 and 4 and give the same bits): where some lanes clip and others do
+    // not, both forms are computed and each lane takes its own.
+    // (No closures here: they may be compiled out of line, without the AVX2 path's features.)
+    let unclipped = all_in & lanes;
+    let some_clip = !(all_in | not(lanes)).all();
+    let clipped = if some_clip { crossing_horizon(vertices, m_inv) } else { (L::ZERO, L::ZERO) };
+    if some_clip && unclipped.none() {
+        return Some((lanes, clipped.0, clipped.1));
+    }
+    let mut edges = [V3::default(); N];
+    for k in 0..count {
+        edges[k] = rotated[next(k, count)].minus(rotated[k]);
+    }
+    let (mut diffuse, mut specular) =
+        above_horizon_far::<L, N>(base, &rotated[..count], vertices, &edges[..count], m_inv, unclipped);
+    if some_clip {
+        diffuse = unclipped.select(diffuse, clipped.0);
+        specular = unclipped.select(specular, clipped.1);
+    }
+    Some((lanes, diffuse, specular))
+}
+
+/// The vertex after `k` in a closed contour of `count`.
+#[inline(always)]
+fn next(k: usize, count: usize) -> usize {
+    if k + 1 == count { 0 } else { k + 1 }
+}
+
+/// Both integrals of a polygon (vertices and edges as in [`integrals_far`], at most `N`)
+/// entirely above the horizon in every lane that counts (`lanes`): no first clip, each
+/// vertex's inverse length computed once. Lanes whose image under `M^-1` crosses the plane
+/// take the clipped image instead.
+#[inline(always)]
+fn above_horizon_far<L: Lane, const N: usize>(
+    base: V3<L>,
+    rotated: &[V3<L>],
+    vertices: &[V3<L>],
+    edges: &[V3<L>],
+    m_inv: [L; 4],
+    lanes: L,
+) -> (L, L) {
+    let count = vertices.len();
     let ltc = LtcClipSum::new(m_inv);
+    // The diffuse contour first, then the image's: fewer values live at once.
+    let mut inverse = [L::ZERO; N];
+    for (inv, v) in inverse.iter_mut().zip(vertices) {
+        *inv = inverse_length(*v);
+    }
+    let mut diffuse = L::ZERO;
+    for k in 0..count {
+        let j = next(k, count);
+        diffuse += edge_z_along(vertices[k], vertices[j], edges[k], inverse[k] * inverse[j]);
+    }
+    // The image of the centroid once, then of each offset: `M^-1`'s cancellations (its
+    // condition number reaches hundreds at low roughness) round the shared base, a
+    // translation of the whole image, not each vertex.
+    let image_base = ltc.transform(base);
     let mut images = [V3::default(); N];
-    for (image, v) in images.iter_mut().zip(&vertices) {
-        *image = ltc.transform(*v);
-    }
     let mut image_in = L::ALL;
-    for v in &images {
-        image_in &= v.z.simd_ge(L::ZERO);
+    for (image, r) in images.iter_mut().zip(rotated) {
+        *image = image_base.plus(ltc.transform(*r));
+        image_in &= image.z.simd_ge(L::ZERO);
     }
-    let mut units = [V3::default(); N];
-    for (unit, v) in units.iter_mut().zip(&vertices) {
-        *unit = v.normalize_or_zero();
-    }
-    let (mut diffuse, mut specular) = (L::ZERO, L::ZERO);
-    for k in 0..N {
-        diffuse += edge_z(units[k], units[(k + 1) % N]);
-    }
-    if (image_in | not(lanes)).all() {
-        let mut image_units = [V3::default(); N];
-        for (unit, v) in image_units.iter_mut().zip(&images) {
-            *unit = v.normalize_or_zero();
-        }
-        for k in 0..N {
-            specular += edge_z(image_units[k], image_units[(k + 1) % N]);
-        }
-    } else {
+    let images = &images[..count];
+    // As in `integrals_far`: each lane its own form, clipped or not, whatever its neighbours.
+    let unclipped = image_in & lanes;
+    let some_clip = !(image_in | not(lanes)).all();
+    let mut clipped = L::ZERO;
+    if some_clip {
         let mut ltc = ltc;
-        for k in 0..N {
-            ltc.transformed_segment(images[k], images[(k + 1) % N], L::ALL);
+        for k in 0..count {
+            ltc.transformed_segment(images[k], images[next(k, count)], L::ALL);
         }
-        specular = ltc.finish();
+        clipped = ltc.finish();
+        if unclipped.none() {
+            return (diffuse, clipped);
+        }
+    }
+    for (inv, v) in inverse.iter_mut().zip(images) {
+        *inv = inverse_length(*v);
+    }
+    let mut specular = L::ZERO;
+    for k in 0..count {
+        let j = next(k, count);
+        specular += edge_z_along(images[k], images[j], ltc.transform(edges[k]), inverse[k] * inverse[j]);
+    }
+    if some_clip {
+        specular = unclipped.select(specular, clipped);
     }
     (diffuse, specular)
+}
+
+/// `1 / |v|`, with `|v|^2` floored at the smallest normal f32 (so a vertex at the shading point,
+/// `v = 0`, contributes 0 as `normalize_or_zero` makes it, not NaN).
+#[inline(always)]
+fn inverse_length<L: Lane>(v: V3<L>) -> L {
+    L::ONE / v.dot(v).max(L::splat(f32::MIN_POSITIVE)).sqrt()
 }
 
 /// Both integrals of a polygon that crosses the horizon in some lane: the first clip streams
