@@ -272,7 +272,7 @@ fn horizon_masks<L: Lane>(local: &[V3<L>]) -> (L, L) {
 
 /// Lights whose every pixel of a group of 8 is within `FAR` times their radius of their
 /// centroid take [`integrals_near`]; the others [`integrals_far`]. Nearer, the near form's
-/// `2^-24 (d / s)^2` is below `2^-24 FAR^2` (1.5e-5), for about 0.85x the far form's time
+/// `2^-24 (d / s)^2` is below `2^-24 FAR^2` (1.5e-5), for 0.82-0.85x the far form's time
 /// (`shade_1080p/quads_16`). Decided per aligned group of 8 pixels, not per chunk, so that a
 /// pixel's form, and its bits, do not depend on the lane width.
 const FAR: f32 = 16.0;
@@ -407,12 +407,7 @@ fn integrals_far<L: Lane, const N: usize>(
     if some_clip && unclipped.none() {
         return Some((lanes, clipped.0, clipped.1));
     }
-    let mut edges = [V3::default(); N];
-    for k in 0..count {
-        edges[k] = rotated[next(k, count)].minus(rotated[k]);
-    }
-    let (mut diffuse, mut specular) =
-        above_horizon_far::<L, N>(base, &rotated[..count], vertices, &edges[..count], m_inv, unclipped);
+    let (mut diffuse, mut specular) = above_horizon_far::<L, N>(base, &rotated[..count], vertices, m_inv, unclipped);
     if some_clip {
         diffuse = unclipped.select(diffuse, clipped.0);
         specular = unclipped.select(specular, clipped.1);
@@ -426,7 +421,8 @@ fn next(k: usize, count: usize) -> usize {
     if k + 1 == count { 0 } else { k + 1 }
 }
 
-/// Both integrals of a polygon (vertices and edges as in [`integrals_far`], at most `N`)
+/// Both integrals of a polygon (`base`, the `rotated` offsets and the `vertices` as in
+/// [`integrals_far`], at most `N`)
 /// entirely above the horizon in every lane that counts (`lanes`): no first clip, each
 /// vertex's inverse length computed once. Lanes whose image under `M^-1` crosses the plane
 /// take the clipped image instead.
@@ -435,7 +431,6 @@ fn above_horizon_far<L: Lane, const N: usize>(
     base: V3<L>,
     rotated: &[V3<L>],
     vertices: &[V3<L>],
-    edges: &[V3<L>],
     m_inv: [L; 4],
     lanes: L,
 ) -> (L, L) {
@@ -449,16 +444,17 @@ fn above_horizon_far<L: Lane, const N: usize>(
     let mut diffuse = L::ZERO;
     for k in 0..count {
         let j = next(k, count);
-        diffuse += edge_z_along(vertices[k], vertices[j], edges[k], inverse[k] * inverse[j]);
+        diffuse += edge_z_along(vertices[k], vertices[j], rotated[j].minus(rotated[k]), inverse[k] * inverse[j]);
     }
     // The image of the centroid once, then of each offset: `M^-1`'s cancellations (its
     // condition number reaches hundreds at low roughness) round the shared base, a
     // translation of the whole image, not each vertex.
     let image_base = ltc.transform(base);
-    let mut images = [V3::default(); N];
+    let (mut offsets, mut images) = ([V3::default(); N], [V3::default(); N]);
     let mut image_in = L::ALL;
-    for (image, r) in images.iter_mut().zip(rotated) {
-        *image = image_base.plus(ltc.transform(*r));
+    for ((offset, image), r) in offsets.iter_mut().zip(&mut images).zip(rotated) {
+        *offset = ltc.transform(*r);
+        *image = image_base.plus(*offset);
         image_in &= image.z.simd_ge(L::ZERO);
     }
     let images = &images[..count];
@@ -482,7 +478,7 @@ fn above_horizon_far<L: Lane, const N: usize>(
     let mut specular = L::ZERO;
     for k in 0..count {
         let j = next(k, count);
-        specular += edge_z_along(images[k], images[j], ltc.transform(edges[k]), inverse[k] * inverse[j]);
+        specular += edge_z_along(images[k], images[j], offsets[j].minus(offsets[k]), inverse[k] * inverse[j]);
     }
     if some_clip {
         specular = unclipped.select(specular, clipped);
