@@ -7,7 +7,7 @@
 //! compute the same bits. Tested against f64 over their whole ranges (`tests/simd_clipless.rs`).
 
 use super::clip::LtcClipSum;
-use super::edge::theta_over_sin_fit;
+use super::edge::{theta_over_sin_fit, with_obtuse};
 use super::lanes::{Lane, V3, not};
 use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
@@ -24,9 +24,7 @@ pub fn edge_vector<L: Lane>(a: V3<L>, b: V3<L>) -> V3<L> {
         return c.scale(v);
     }
     // Obtuse edges: `theta/sin = pi/sin - (pi - theta)/sin`, `sin = |a x b|` (edge_z's reasons).
-    let sin2 = c.dot(c).max(L::splat(1e-7));
-    let far = L::splat(0.5) / sin2.sqrt() - v;
-    c.scale(positive.select(v, far))
+    c.scale(with_obtuse(x, v, c.dot(c)))
 }
 
 /// `asin(s)` for `s` in `[0, 0.5]`: Cephes `asinf`'s polynomial in `z = s^2`.

@@ -37,9 +37,17 @@ pub fn edge_z<L: Lane>(a: V3<L>, b: V3<L>) -> L {
     }
     let cross_x = a.y * b.z - a.z * b.y;
     let cross_y = a.z * b.x - a.x * b.z;
-    let sin2 = (cross_x * cross_x + cross_y * cross_y + cross_z * cross_z).max(L::splat(1e-7));
-    let far = L::splat(0.5) / sin2.sqrt() - v;
-    cross_z * positive.select(v, far)
+    cross_z * with_obtuse(x, v, cross_x * cross_x + cross_y * cross_y + cross_z * cross_z)
+}
+
+/// `theta / sin(theta) / (2 pi)` for a chunk with some obtuse edge: the fit `v` where
+/// `x = cos(theta) > 0`, else `0.5 / sin - v` with `sin^2 = sin2` (from `|a x b|`, see
+/// [`edge_z`]) floored at 1e-7, as in [`polylight::polygon::theta_over_sin_fast`].
+#[inline(always)]
+#[must_use]
+pub fn with_obtuse<L: Lane>(x: L, v: L, sin2: L) -> L {
+    let far = L::splat(0.5) / sin2.max(L::splat(1e-7)).sqrt() - v;
+    x.simd_gt(L::ZERO).select(v, far)
 }
 
 /// [`edge_z`] of the directions of `a` and `b = a + e`, from the edge vector `e` and
@@ -58,7 +66,5 @@ pub fn edge_z_along<L: Lane>(a: V3<L>, b: V3<L>, e: V3<L>, inverse: L) -> L {
     }
     let cross_x = (a.y * e.z - a.z * e.y) * inverse;
     let cross_y = (a.z * e.x - a.x * e.z) * inverse;
-    let sin2 = (cross_x * cross_x + cross_y * cross_y + cross_z * cross_z).max(L::splat(1e-7));
-    let far = L::splat(0.5) / sin2.sqrt() - v;
-    cross_z * positive.select(v, far)
+    cross_z * with_obtuse(x, v, cross_x * cross_x + cross_y * cross_y + cross_z * cross_z)
 }
