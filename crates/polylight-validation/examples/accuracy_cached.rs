@@ -7,16 +7,19 @@
 //! written to `CACHE.json` the first time and read back afterwards (it records the configs,
 //! samples and seed, and is refused if they differ); each table (the shipped one when none is
 //! named) is then scored in well under a second; the name `fit` fits the default table in this
-//! process first (`FIT_OUT=FILE` keeps it). `FULL=1` prints the whole report instead of the
+//! process first (`FIT_OUT=FILE` keeps it). Each table is scored with the split Fresnel and
+//! with per-light Fresnel (`polylight::Fresnel`; `FRESNEL=split` or `FRESNEL=per-light` keeps
+//! one). `FULL=1` prints the whole report instead of the
 //! bucket table; `DUMP=PREFIX` writes each table's per-config errors to `PREFIX.K.tsv`. For
 //! fitter development: judge candidates on one seed, confirm on another (the per-bucket p90 of
 //! about 150 configs moves by up to 0.3x of the published table's between seeds 1 and 2).
 
+use polylight::Fresnel;
 use polylight::LtcTable;
 use polylight_reference::Estimate;
 use polylight_validation::{
     AccuracyReport, ConfigOutcome, Status, generate_configs, load_published_table, published_table_path,
-    reference_outcomes, score,
+    reference_outcomes, score_with,
 };
 use serde_json::{Value, json};
 use std::path::Path;
@@ -152,8 +155,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             named.push((t.clone(), LtcTable::read(Path::new(t))?));
         }
     }
-    for (name, table) in &named {
-        let report = score(table, Some(&published), &configs, &references, samples, seed);
+    let modes: Vec<Fresnel> = match std::env::var("FRESNEL").as_deref() {
+        Ok("split") => vec![Fresnel::Split],
+        Ok("per-light") => vec![Fresnel::PerLight],
+        Ok(other) => return Err(format!("FRESNEL={other}: expected split or per-light").into()),
+        Err(_) => vec![Fresnel::Split, Fresnel::PerLight],
+    };
+    for ((name, table), fresnel) in named.iter().flat_map(|n| modes.iter().map(move |m| (n, *m))) {
+        let report = score_with(table, Some(&published), &configs, &references, samples, seed, fresnel);
+        let name = &format!("{name} ({fresnel:?} Fresnel)");
         if let Some(dump) = std::env::var_os("DUMP") {
             // One line per compared config, for analysis elsewhere.
             let mut text = String::from("index\talpha\ttheta\tplacement\tcoverage\tref\tours\tpublished\tlabel\n");
@@ -171,11 +181,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     o.description
                 );
             }
-            std::fs::write(
-                Path::new(&dump)
-                    .with_extension(format!("{}.tsv", named.iter().position(|n| &n.0 == name).unwrap_or(0))),
-                text,
-            )?;
+            let k = named.iter().position(|n| name.starts_with(&n.0)).unwrap_or(0);
+            std::fs::write(Path::new(&dump).with_extension(format!("{k}.{fresnel:?}.tsv")), text)?;
         }
         if std::env::var_os("FULL").is_some() {
             println!("{report}");

@@ -22,7 +22,7 @@
 //!   0 together.
 
 use crate::configs::{ALPHA_BUCKETS, Config, Placement, VIEW_BUCKETS_DEG, mix};
-use polylight::{LtcTable, shade};
+use polylight::{Fresnel, LtcTable, shade, specular_light_fresnel};
 use polylight_reference::{Estimate, diffuse_quadrature, directional_albedo, specular_mis};
 use rayon::prelude::*;
 use std::fmt;
@@ -251,6 +251,8 @@ pub struct AccuracyReport {
     pub table_fingerprint: u64,
     /// Provenance of the published table.
     pub published: Option<String>,
+    /// How both tables' specular weighed Fresnel.
+    pub fresnel: Fresnel,
     /// Reference samples per technique.
     pub samples: u32,
     /// Base seed.
@@ -360,13 +362,33 @@ pub fn score(
     samples: u32,
     seed: u64,
 ) -> AccuracyReport {
+    score_with(table, published, configs, references, samples, seed, Fresnel::Split)
+}
+
+/// [`score`] with both tables' specular shaded with `fresnel`.
+///
+/// # Panics
+/// As [`score`].
+#[must_use]
+pub fn score_with(
+    table: &LtcTable,
+    published: Option<&LtcTable>,
+    configs: &[Config],
+    references: &[ConfigOutcome],
+    samples: u32,
+    seed: u64,
+    fresnel: Fresnel,
+) -> AccuracyReport {
     let start = Instant::now();
     assert!(
         references.len() == configs.len() && references.iter().zip(configs).all(|(r, c)| r.index == c.index),
         "references do not match the configs"
     );
-    let outcomes: Vec<ConfigOutcome> =
-        configs.par_iter().zip(references).map(|(c, r)| shade_outcome(c, r.clone(), table, published)).collect();
+    let outcomes: Vec<ConfigOutcome> = configs
+        .par_iter()
+        .zip(references)
+        .map(|(c, r)| shade_outcome(c, r.clone(), table, published, fresnel))
+        .collect();
 
     let compared: Vec<&ConfigOutcome> = outcomes.iter().filter(|o| o.status == Status::Compared).collect();
     let row = |name: String, alpha: Option<usize>, view: Option<usize>, keep: &dyn Fn(&ConfigOutcome) -> bool| {
@@ -416,6 +438,7 @@ pub fn score(
         table: table.provenance().to_string(),
         table_fingerprint: table_fingerprint(table),
         published: published.map(|p| p.provenance().to_string()),
+        fresnel,
         samples,
         seed,
         rows,
@@ -499,18 +522,28 @@ fn shade_outcome(
     mut outcome: ConfigOutcome,
     table: &LtcTable,
     published: Option<&LtcTable>,
+    fresnel: Fresnel,
 ) -> ConfigOutcome {
     // An invalid polygon was recorded by the reference half.
     let Ok(polygon) = config.polygon() else { return outcome };
     if matches!(outcome.status, Status::Invalid(_)) {
         return outcome;
     }
-    let ours = shade(table, config.alpha, config.f0, config.view, &polygon, config.sides());
-    outcome.ours = ours.specular;
-    outcome.diffuse = ours.diffuse;
-    outcome.published =
-        published.map(|t| shade(t, config.alpha, config.f0, config.view, &polygon, config.sides()).specular);
+    let split = shade(table, config.alpha, config.f0, config.view, &polygon, config.sides());
+    outcome.ours = specular(table, config, &polygon, fresnel);
+    outcome.diffuse = split.diffuse;
+    outcome.published = published.map(|t| specular(t, config, &polygon, fresnel));
     outcome
+}
+
+/// The specular of `config` shaded with `table` and `fresnel`.
+fn specular(table: &LtcTable, config: &Config, polygon: &polylight::Polygon, fresnel: Fresnel) -> f64 {
+    match fresnel {
+        Fresnel::Split => shade(table, config.alpha, config.f0, config.view, polygon, config.sides()).specular,
+        Fresnel::PerLight => {
+            specular_light_fresnel(table, config.alpha, config.f0, config.view, polygon, config.sides())
+        }
+    }
 }
 
 fn summarise_diffuse(outcomes: &[ConfigOutcome]) -> DiffuseSummary {
@@ -593,6 +626,7 @@ impl fmt::Display for AccuracyReport {
             pct(self.reference_noise.p90),
             pct(self.reference_noise.max)
         )?;
+        writeln!(f, "  fresnel: {:?} (both tables)", self.fresnel)?;
         writeln!(f, "  time: {:.1} s", self.elapsed.as_secs_f64())?;
         writeln!(f)?;
         writeln!(

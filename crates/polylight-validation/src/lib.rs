@@ -21,7 +21,7 @@ pub mod horizon_leak;
 pub mod published;
 
 pub use accuracy::{
-    AccuracyReport, BucketRow, ConfigOutcome, ErrorStats, Status, reference_outcomes, run_accuracy, score,
+    AccuracyReport, BucketRow, ConfigOutcome, ErrorStats, Status, reference_outcomes, run_accuracy, score, score_with,
 };
 pub use configs::{Config, Placement, generate_configs};
 pub use horizon_leak::{LeakConfig, LeakReport, Treatment, generate_leak_configs, run_leak};

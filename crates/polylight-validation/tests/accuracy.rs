@@ -13,6 +13,11 @@
 //! 0.3 (alpha 0.1-0.4 at 60-80 degrees p90 0.90x on seed 1, 0.60x on seed 2), and its overall
 //! median is 0.73x, p90 0.87x, with alpha < 0.1 below 60 degrees at 1.05x p90.
 //!
+//! Both sets are also scored with per-light Fresnel (`polylight::Fresnel::PerLight`, same
+//! references, both tables): our table's own error must fall (thorough set: median 5.06% ->
+//! 3.70%, p90 59.6% -> 52.0%) and stay below the published table's (0.59x, 0.70x; seed 2 0.64x,
+//! 0.75x).
+//!
 //! The default suite (20 configs per cell) is too small for per-bucket medians to be stable, so
 //! it asserts the overall comparison, the diffuse and noise checks, and prints the report.
 //!
@@ -25,10 +30,11 @@
 //! Without the published table (a clone has no `../shared`; `POLYLIGHT_PUBLISHED_TABLE` can
 //! point at it) the comparison is skipped with a message.
 
-use polylight::LtcTable;
+use polylight::{Fresnel, LtcTable};
 use polylight_validation::accuracy::DIFFUSE_SMALL;
 use polylight_validation::{
-    AccuracyReport, Status, generate_configs, load_published_table, published_table_path, run_accuracy,
+    AccuracyReport, Status, generate_configs, load_published_table, published_table_path, reference_outcomes,
+    run_accuracy, score_with,
 };
 
 /// Default suite: 20 configs per (alpha, view) cell.
@@ -133,11 +139,32 @@ fn check(report: &AccuracyReport, claims: Claims) {
     assert!(failures.is_empty(), "accuracy against the published table:\n  {}", failures.join("\n  "));
 }
 
+/// Per-light Fresnel must beat the split on our table, overall median and p90 (measured on the
+/// thorough set: median 5.06% -> 3.70%, p90 59.6% -> 52.0%; seed 2: 5.29% -> 3.89%, 61.3% ->
+/// 56.6%).
+fn check_per_light_beats_split(split: &AccuracyReport, per_light: &AccuracyReport) {
+    let (s, p) = (&split.overall().ours, &per_light.overall().ours);
+    println!(
+        "per-light Fresnel, our table: median {:.3}% (split {:.3}%), p90 {:.3}% (split {:.3}%)",
+        100.0 * p.median,
+        100.0 * s.median,
+        100.0 * p.p90,
+        100.0 * s.p90
+    );
+    assert!(p.median < s.median && p.p90 < s.p90, "per-light Fresnel is not more accurate than the split");
+}
+
 #[test]
 fn shipped_table_is_more_accurate_overall_than_the_published_one() {
     let Some(published) = published() else { return };
     let configs = generate_configs(CONFIGS, SEED);
-    check(&run_accuracy(LtcTable::ggx(), Some(&published), &configs, SAMPLES, SEED), Claims::Overall);
+    let references = reference_outcomes(&configs, SAMPLES, SEED);
+    let report = |fresnel| score_with(LtcTable::ggx(), Some(&published), &configs, &references, SAMPLES, SEED, fresnel);
+    let (split, per_light) = (report(Fresnel::Split), report(Fresnel::PerLight));
+    check(&split, Claims::Overall);
+    // With per-light Fresnel both tables shade better; ours must still beat the published one.
+    check(&per_light, Claims::Overall);
+    check_per_light_beats_split(&split, &per_light);
 }
 
 #[test]
@@ -145,5 +172,17 @@ fn shipped_table_is_more_accurate_overall_than_the_published_one() {
 fn thorough_shipped_table_accuracy_by_bucket() {
     let Some(published) = published() else { return };
     let configs = generate_configs(THOROUGH_CONFIGS, SEED);
-    check(&run_accuracy(LtcTable::ggx(), Some(&published), &configs, THOROUGH_SAMPLES, SEED), Claims::Buckets);
+    let split = run_accuracy(LtcTable::ggx(), Some(&published), &configs, THOROUGH_SAMPLES, SEED);
+    let per_light = score_with(
+        LtcTable::ggx(),
+        Some(&published),
+        &configs,
+        &split.outcomes,
+        THOROUGH_SAMPLES,
+        SEED,
+        Fresnel::PerLight,
+    );
+    check(&split, Claims::Buckets);
+    check(&per_light, Claims::Overall);
+    check_per_light_beats_split(&split, &per_light);
 }

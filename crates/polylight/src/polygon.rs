@@ -290,9 +290,25 @@ pub fn vector_form_factor_of(polygon: &Polygon, sides: Sides, m_inv: DMat3) -> O
 /// light entirely below the horizon gives exactly 0.
 #[must_use]
 pub fn transformed_form_factor(polygon: &Polygon, sides: Sides, m_inv: DMat3, clip_horizon_first: bool) -> f64 {
+    // Rounding can leave a tiny negative value for lights grazing the horizon.
+    clipped_vector_form_factor(polygon, sides, m_inv, clip_horizon_first).map_or(0.0, |f| f.z.max(0.0))
+}
+
+/// The vector form factor of the image of the light under `m_inv` clipped to the upper
+/// hemisphere, oriented toward the light's emitting side, whose `z` is
+/// [`transformed_form_factor`] (up to its clamp at 0): `None` where that is 0 by construction
+/// (a one-sided light seen from behind, a light whose plane contains the origin, nothing left
+/// after clipping). Its direction is the light's solid-angle centroid in the LTC's space.
+#[must_use]
+pub fn clipped_vector_form_factor(
+    polygon: &Polygon,
+    sides: Sides,
+    m_inv: DMat3,
+    clip_horizon_first: bool,
+) -> Option<DVec3> {
     let side = polygon.scaled_origin_side();
     if side == 0.0 || (sides == Sides::One && side < 0.0) {
-        return 0.0;
+        return None;
     }
     let mut image = Contour::new();
     if clip_horizon_first {
@@ -307,15 +323,14 @@ pub fn transformed_form_factor(polygon: &Polygon, sides: Sides, m_inv: DMat3, cl
         }
     }
     if image.len() < 3 {
-        return 0.0;
+        return None;
     }
     let mut clipped = Contour::new();
     clip_to_upper_hemisphere(image.points(), &mut clipped);
     if clipped.len() < 3 {
-        return 0.0;
+        return None;
     }
     // Seen from the origin, a light lit from its front is counter-clockwise: flip it.
     let orientation = if side > 0.0 { -1.0 } else { 1.0 };
-    // Rounding can leave a tiny negative value for lights grazing the horizon.
-    (orientation * vector_form_factor(clipped.points()).z).max(0.0)
+    Some(orientation * vector_form_factor(clipped.points()))
 }

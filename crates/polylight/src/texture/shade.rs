@@ -95,7 +95,7 @@ pub fn textured_specular(
     }
 }
 
-/// [`crate::shade`] for a textured quad: specular and diffuse, each with its own fetch.
+/// [`crate::shade()`] for a textured quad: specular and diffuse, each with its own fetch.
 #[must_use]
 pub fn shade_textured(
     table: &LtcTable,
