@@ -55,8 +55,8 @@ Unknown or duplicate fields are errors.
 
 Output: one JSON line per query, in input order:
   {\"id\": ..., \"specular\": S, \"diffuse\": D}
-S is the LTC estimate of the integral over the light of f_GGX cos (Schlick Fresnel from f0), D is
-(1/pi) times the integral of cos over the light clipped to the hemisphere; the light has radiance
+S is the LTC estimate of the integral over the light of f_GGX cos (Schlick Fresnel from f0, weighed
+as --fresnel says), D is (1/pi) times the integral of cos over the light clipped to the hemisphere; the light has radiance
 1. With --reference the answer also holds \"specular_ref\", \"specular_stderr\", \"diffuse_ref\" and
 \"diffuse_stderr\": Monte Carlo ground truth and its standard error (MIS, --samples per
 technique, the seed of line n derived from --seed and n, so the output does not depend on the
@@ -80,6 +80,21 @@ pub struct EvalArgs {
     /// LTC table file (.pltc) to use instead of the built-in 64x64 GGX table.
     #[arg(long, value_name = "FILE")]
     table: Option<PathBuf>,
+    /// How the specular weighs Schlick Fresnel: `split`, the table's two terms for every light
+    /// (what engines do), or `per-light`, the weight at the light's own direction (polygon
+    /// lights only, untextured; more accurate at grazing views).
+    #[arg(long, value_enum, default_value_t = FresnelArg::Split)]
+    fresnel: FresnelArg,
+}
+
+/// `--fresnel` (clap needs its own value enum beside `polylight::Fresnel`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum FresnelArg {
+    /// The table's split: `f0 norm + (1 - f0) fresnel`.
+    #[default]
+    Split,
+    /// Per-light Fresnel (`polylight::LightFresnelLobe`).
+    PerLight,
 }
 
 pub fn run(args: &EvalArgs) -> Result<ExitCode> {
@@ -93,7 +108,8 @@ pub fn run(args: &EvalArgs) -> Result<ExitCode> {
         None => LtcTable::ggx(),
     };
     let reference = args.reference.then_some(ReferenceSettings { samples: args.samples, seed: args.seed });
-    let evaluator = Evaluator { table, reference, textures: TextureCache::default() };
+    let per_light_fresnel = args.fresnel == FresnelArg::PerLight;
+    let evaluator = Evaluator { table, reference, per_light_fresnel, textures: TextureCache::default() };
 
     let mut input = io::stdin().lock();
     let mut output = BufWriter::with_capacity(1 << 16, io::stdout().lock());
@@ -136,6 +152,7 @@ struct ReferenceSettings {
 struct Evaluator<'t> {
     table: &'t LtcTable,
     reference: Option<ReferenceSettings>,
+    per_light_fresnel: bool,
     textures: TextureCache,
 }
 
@@ -224,7 +241,11 @@ impl Evaluator<'_> {
             FrameError::Normal(_) => format!("field `normal`: {e}"),
             FrameError::View(_) | FrameError::BelowHorizon { .. } => format!("field `view`: {e}"),
         })?;
+        let per_light_only = |what: &str| format!("--fresnel per-light shades polygon lights only, not {what}");
         if let Some(shape) = &query.shape {
+            if self.per_light_fresnel {
+                return Err(format!("field `shape`: {}", per_light_only("shapes")));
+            }
             return self.shape(number, query, shape, &frame);
         }
         let local = to_local(&frame, &query.polygon);
@@ -236,9 +257,15 @@ impl Evaluator<'_> {
         let sides = if query.two_sided { Sides::Two } else { Sides::One };
         let view = frame.local_view();
         if let Some(path) = &query.texture {
+            if self.per_light_fresnel {
+                return Err(format!("field `texture`: {}", per_light_only("textured lights")));
+            }
             return self.textured(number, query, path, polygon, local, sides, view);
         }
-        let shading = polylight::shade(self.table, alpha, query.f0, view, &polygon, sides);
+        let mut shading = polylight::shade(self.table, alpha, query.f0, view, &polygon, sides);
+        if self.per_light_fresnel {
+            shading.specular = polylight::specular_light_fresnel(self.table, alpha, query.f0, view, &polygon, sides);
+        }
         let reference = match self.reference {
             None => None,
             Some(settings) => {

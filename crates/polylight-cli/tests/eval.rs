@@ -630,3 +630,37 @@ fn help_documents_the_format() {
         assert!(help.contains(word), "help lacks {word:?}:\n{help}");
     }
 }
+
+/// A small light near the mirror direction of an 82-degree view, f0 = 0.04: the table's split
+/// gives it the lobe's average Fresnel weight, several times too small there; `--fresnel
+/// per-light` must land much nearer the Monte Carlo reference. Shapes and textures are refused
+/// by name in that mode.
+#[test]
+fn per_light_fresnel_is_nearer_the_reference_at_grazing_views() {
+    let theta = 82f64.to_radians();
+    let view = [theta.sin(), 0.0, theta.cos()];
+    // A 0.2 x 0.2 square 1 away toward elevation 12 degrees on the mirror side, facing the origin.
+    let e = 12f64.to_radians();
+    let c = DVec3::new(-e.cos(), 0.0, e.sin());
+    let u = DVec3::Y * 0.1;
+    let w = c.cross(DVec3::Y).normalize() * 0.1;
+    let polygon: Vec<[f64; 3]> = [c - u - w, c + u - w, c + u + w, c - u + w].iter().map(|p| p.to_array()).collect();
+    let query = json!({ "alpha": 0.3, "f0": 0.04, "view": view, "polygon": polygon, "two_sided": true });
+    let args = ["--reference", "--samples", "262144"];
+    let split = eval(&args, jsonl(std::slice::from_ref(&query)));
+    let per_light = eval(&[&args[..], &["--fresnel", "per-light"]].concat(), jsonl(&[query]));
+    assert_eq!((split.status, per_light.status), (0, 0), "{} {}", split.stderr, per_light.stderr);
+    let (s, p) = (&split.lines[0], &per_light.lines[0]);
+    let reference = num(s, "specular_ref");
+    assert!(num(s, "specular_stderr") < 0.01 * reference, "noisy reference: {s}");
+    assert_eq!(num(s, "diffuse"), num(p, "diffuse"), "the diffuse must not change");
+    let (split_error, per_light_error) =
+        ((num(s, "specular") / reference - 1.0).abs(), (num(p, "specular") / reference - 1.0).abs());
+    println!("split error {split_error:.3}, per-light error {per_light_error:.3}");
+    assert!(per_light_error < 0.5 * split_error, "split {s} per-light {p}");
+
+    let sphere = json!({ "alpha": 0.3, "view": view, "shape": "sphere", "center": [0.0, 0.0, 3.0], "radius": 1.0 });
+    let refused = eval(&["--fresnel", "per-light"], jsonl(&[sphere]));
+    assert_eq!(refused.status, 1);
+    assert!(error(&refused.lines[0]).contains("field `shape`"), "{}", refused.lines[0]);
+}
