@@ -6,7 +6,7 @@ mod shape;
 use crate::textured::{self, Channels, TextureCache};
 use anyhow::{Context, Result};
 use glam::DVec3;
-use polylight::{FrameError, LtcTable, Polygon, ShadingFrame, Sides};
+use polylight::{FrameError, Fresnel, LtcTable, Polygon, ShadingFrame, Sides};
 use polylight_reference::ReferenceError;
 use polylight_reference::TexturedError;
 use query::Query;
@@ -97,6 +97,15 @@ pub enum FresnelArg {
     PerLight,
 }
 
+impl From<FresnelArg> for Fresnel {
+    fn from(f: FresnelArg) -> Self {
+        match f {
+            FresnelArg::Split => Fresnel::Split,
+            FresnelArg::PerLight => Fresnel::PerLight,
+        }
+    }
+}
+
 pub fn run(args: &EvalArgs) -> Result<ExitCode> {
     let loaded;
     let table = match &args.table {
@@ -108,8 +117,7 @@ pub fn run(args: &EvalArgs) -> Result<ExitCode> {
         None => LtcTable::ggx(),
     };
     let reference = args.reference.then_some(ReferenceSettings { samples: args.samples, seed: args.seed });
-    let per_light_fresnel = args.fresnel == FresnelArg::PerLight;
-    let evaluator = Evaluator { table, reference, per_light_fresnel, textures: TextureCache::default() };
+    let evaluator = Evaluator { table, reference, fresnel: args.fresnel.into(), textures: TextureCache::default() };
 
     let mut input = io::stdin().lock();
     let mut output = BufWriter::with_capacity(1 << 16, io::stdout().lock());
@@ -152,7 +160,7 @@ struct ReferenceSettings {
 struct Evaluator<'t> {
     table: &'t LtcTable,
     reference: Option<ReferenceSettings>,
-    per_light_fresnel: bool,
+    fresnel: Fresnel,
     textures: TextureCache,
 }
 
@@ -243,7 +251,7 @@ impl Evaluator<'_> {
         })?;
         let per_light_only = |what: &str| format!("--fresnel per-light shades polygon lights only, not {what}");
         if let Some(shape) = &query.shape {
-            if self.per_light_fresnel {
+            if self.fresnel == Fresnel::PerLight {
                 return Err(format!("field `shape`: {}", per_light_only("shapes")));
             }
             return self.shape(number, query, shape, &frame);
@@ -257,15 +265,13 @@ impl Evaluator<'_> {
         let sides = if query.two_sided { Sides::Two } else { Sides::One };
         let view = frame.local_view();
         if let Some(path) = &query.texture {
-            if self.per_light_fresnel {
+            if self.fresnel == Fresnel::PerLight {
                 return Err(format!("field `texture`: {}", per_light_only("textured lights")));
             }
             return self.textured(number, query, path, polygon, local, sides, view);
         }
-        let mut shading = polylight::shade(self.table, alpha, query.f0, view, &polygon, sides);
-        if self.per_light_fresnel {
-            shading.specular = polylight::specular_light_fresnel(self.table, alpha, query.f0, view, &polygon, sides);
-        }
+        let specular = polylight::specular_with(self.table, alpha, query.f0, view, &polygon, sides, self.fresnel);
+        let diffuse = polylight::polygon::form_factor(&polygon, sides);
         let reference = match self.reference {
             None => None,
             Some(settings) => {
@@ -290,7 +296,7 @@ impl Evaluator<'_> {
                 })
             }
         };
-        finite(Numbers { specular: shading.specular.into(), diffuse: shading.diffuse.into(), reference })
+        finite(Numbers { specular: specular.into(), diffuse: diffuse.into(), reference })
     }
 
     /// Shades a textured quad (the texture loaded on first use): RGB results.

@@ -660,7 +660,9 @@ fn per_light_fresnel_is_nearer_the_reference_at_grazing_views() {
     assert!(per_light_error < 0.5 * split_error, "split {s} per-light {p}");
 
     let sphere = json!({ "alpha": 0.3, "view": view, "shape": "sphere", "center": [0.0, 0.0, 3.0], "radius": 1.0 });
-    let refused = eval(&["--fresnel", "per-light"], jsonl(&[sphere]));
+    let textured = json!({ "alpha": 0.3, "view": view, "polygon": facing_square(), "texture": "any.png" });
+    let refused = eval(&["--fresnel", "per-light"], jsonl(&[sphere, textured]));
     assert_eq!(refused.status, 1);
     assert!(error(&refused.lines[0]).contains("field `shape`"), "{}", refused.lines[0]);
+    assert!(error(&refused.lines[1]).contains("field `texture`: --fresnel per-light"), "{}", refused.lines[1]);
 }

@@ -161,7 +161,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Ok(other) => return Err(format!("FRESNEL={other}: expected split or per-light").into()),
         Err(_) => vec![Fresnel::Split, Fresnel::PerLight],
     };
-    for ((name, table), fresnel) in named.iter().flat_map(|n| modes.iter().map(move |m| (n, *m))) {
+    for (k, (name, table), fresnel) in named.iter().enumerate().flat_map(|(k, n)| modes.iter().map(move |m| (k, n, *m)))
+    {
         let report = score_with(table, Some(&published), &configs, &references, samples, seed, fresnel);
         let name = &format!("{name} ({fresnel:?} Fresnel)");
         if let Some(dump) = std::env::var_os("DUMP") {
@@ -181,7 +182,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     o.description
                 );
             }
-            let k = named.iter().position(|n| name.starts_with(&n.0)).unwrap_or(0);
             std::fs::write(Path::new(&dump).with_extension(format!("{k}.{fresnel:?}.tsv")), text)?;
         }
         if std::env::var_os("FULL").is_some() {

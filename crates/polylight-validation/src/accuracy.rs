@@ -22,7 +22,8 @@
 //!   0 together.
 
 use crate::configs::{ALPHA_BUCKETS, Config, Placement, VIEW_BUCKETS_DEG, mix};
-use polylight::{Fresnel, LtcTable, shade, specular_light_fresnel};
+use polylight::polygon::form_factor;
+use polylight::{Fresnel, LtcTable, specular_with};
 use polylight_reference::{Estimate, diffuse_quadrature, directional_albedo, specular_mis};
 use rayon::prelude::*;
 use std::fmt;
@@ -529,21 +530,11 @@ fn shade_outcome(
     if matches!(outcome.status, Status::Invalid(_)) {
         return outcome;
     }
-    let split = shade(table, config.alpha, config.f0, config.view, &polygon, config.sides());
-    outcome.ours = specular(table, config, &polygon, fresnel);
-    outcome.diffuse = split.diffuse;
-    outcome.published = published.map(|t| specular(t, config, &polygon, fresnel));
+    let (alpha, f0, view, sides) = (config.alpha, config.f0, config.view, config.sides());
+    outcome.ours = specular_with(table, alpha, f0, view, &polygon, sides, fresnel);
+    outcome.diffuse = form_factor(&polygon, sides);
+    outcome.published = published.map(|t| specular_with(t, alpha, f0, view, &polygon, sides, fresnel));
     outcome
-}
-
-/// The specular of `config` shaded with `table` and `fresnel`.
-fn specular(table: &LtcTable, config: &Config, polygon: &polylight::Polygon, fresnel: Fresnel) -> f64 {
-    match fresnel {
-        Fresnel::Split => shade(table, config.alpha, config.f0, config.view, polygon, config.sides()).specular,
-        Fresnel::PerLight => {
-            specular_light_fresnel(table, config.alpha, config.f0, config.view, polygon, config.sides())
-        }
-    }
 }
 
 fn summarise_diffuse(outcomes: &[ConfigOutcome]) -> DiffuseSummary {

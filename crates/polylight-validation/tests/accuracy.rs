@@ -14,9 +14,9 @@
 //! median is 0.73x, p90 0.87x, with alpha < 0.1 below 60 degrees at 1.05x p90.
 //!
 //! Both sets are also scored with per-light Fresnel (`polylight::Fresnel::PerLight`, same
-//! references, both tables): our table's own error must fall (thorough set: median 5.06% ->
-//! 3.70%, p90 59.6% -> 52.0%) and stay below the published table's (0.59x, 0.70x; seed 2 0.64x,
-//! 0.75x).
+//! references, both tables): our table's own error must fall by a margin
+//! ([`PER_LIGHT_MEDIAN_GAIN`], [`PER_LIGHT_P90_GAIN`]) and stay below the published table's
+//! overall (seed 1 at 2^20 samples: 0.59x median, 0.70x p90; seed 2 0.64x, 0.75x).
 //!
 //! The default suite (20 configs per cell) is too small for per-bucket medians to be stable, so
 //! it asserts the overall comparison, the diffuse and noise checks, and prints the report.
@@ -139,9 +139,13 @@ fn check(report: &AccuracyReport, claims: Claims) {
     assert!(failures.is_empty(), "accuracy against the published table:\n  {}", failures.join("\n  "));
 }
 
-/// Per-light Fresnel must beat the split on our table, overall median and p90 (measured on the
-/// thorough set: median 5.06% -> 3.70%, p90 59.6% -> 52.0%; seed 2: 5.29% -> 3.89%, 61.3% ->
-/// 56.6%).
+/// Per-light Fresnel must beat the split on our table by a margin, overall median and p90.
+/// Measured (seed 1, 2^20 samples, `examples/accuracy_cached.rs`): median 5.06% -> 3.70%
+/// (0.73x), p90 59.6% -> 52.0% (0.87x); seed 2: 5.29% -> 3.89% (0.74x), 61.3% -> 56.6% (0.92x);
+/// default suite: 4.27% -> 3.02% (0.71x), 62.2% -> 54.0% (0.87x).
+const PER_LIGHT_MEDIAN_GAIN: f64 = 0.8;
+const PER_LIGHT_P90_GAIN: f64 = 0.95;
+
 fn check_per_light_beats_split(split: &AccuracyReport, per_light: &AccuracyReport) {
     let (s, p) = (&split.overall().ours, &per_light.overall().ours);
     println!(
@@ -151,15 +155,20 @@ fn check_per_light_beats_split(split: &AccuracyReport, per_light: &AccuracyRepor
         100.0 * p.p90,
         100.0 * s.p90
     );
-    assert!(p.median < s.median && p.p90 < s.p90, "per-light Fresnel is not more accurate than the split");
+    assert!(
+        p.median < PER_LIGHT_MEDIAN_GAIN * s.median && p.p90 < PER_LIGHT_P90_GAIN * s.p90,
+        "per-light Fresnel does not improve on the split by {PER_LIGHT_MEDIAN_GAIN}x median, {PER_LIGHT_P90_GAIN}x p90"
+    );
 }
 
 #[test]
 fn shipped_table_is_more_accurate_overall_than_the_published_one() {
-    let Some(published) = published() else { return };
+    // The per-light check needs no published table, so it runs in a clone without it.
+    let published = published();
     let configs = generate_configs(CONFIGS, SEED);
     let references = reference_outcomes(&configs, SAMPLES, SEED);
-    let report = |fresnel| score_with(LtcTable::ggx(), Some(&published), &configs, &references, SAMPLES, SEED, fresnel);
+    let report =
+        |fresnel| score_with(LtcTable::ggx(), published.as_ref(), &configs, &references, SAMPLES, SEED, fresnel);
     let (split, per_light) = (report(Fresnel::Split), report(Fresnel::PerLight));
     check(&split, Claims::Overall);
     // With per-light Fresnel both tables shade better; ours must still beat the published one.

@@ -42,7 +42,7 @@ pub mod table;
 pub mod texture;
 
 pub use frame::{FrameError, ShadingFrame};
-pub use light_fresnel::{Fresnel, LightFresnel, LightFresnelLobe, specular_light_fresnel};
+pub use light_fresnel::{Fresnel, LightFresnel, LightFresnelLobe, specular_light_fresnel, specular_with};
 pub use ltc::Ltc;
 pub use polygon::{Polygon, PolygonError, Sides};
 pub use shade::{Horizon, Shading, SpecularLobe, shade, shade_with};

@@ -9,8 +9,9 @@
 //! configs, where it sets most of the large errors at grazing views).
 //!
 //! Here the weight is taken where the light is. The clipped image's vector form factor `F`
-//! (whose `z` is the LTC integral `I`) points at the light's solid-angle centroid in the LTC's
-//! space; `M F` is that direction on the surface, and `w_light = (1 - V.H)^5` there. The
+//! (whose `z` is the LTC integral `I`) points at the image's solid-angle centroid in the LTC's
+//! space; `M F` maps that direction back to the surface (the light's own direction in the limit
+//! of a small light, a representative one otherwise), and `w_light = (1 - V.H)^5` there. The
 //! weight used is `s w_lobe + (1 - s) w_light`, with `s = min(1, I / h)` the share of the LTC's
 //! mass above the horizon (`h`) that the light holds: the lobe average for a light holding all
 //! of it (so a light covering the hemisphere shades exactly as the split does), the light's own
@@ -22,6 +23,7 @@
 //! integral is the same.
 
 use crate::brdf::fresnel::schlick_weight;
+use crate::ltc::horizon_mass;
 use crate::polygon::{Polygon, Sides, clipped_vector_form_factor};
 use crate::shade::SpecularLobe;
 use crate::table::LtcTable;
@@ -83,15 +85,21 @@ impl LightFresnelLobe {
         let (lobe, entry) = SpecularLobe::unit(table, alpha, view);
         let norm = f64::from(entry.norm);
         let lobe_weight = if norm > 0.0 { (f64::from(entry.fresnel) / norm).clamp(0.0, 1.0) } else { 0.0 };
-        // Table matrices are checked invertible when read; a singular one would give a zero
-        // direction below, hence weight 0, never NaN.
         let view = view.normalize_or_zero();
-        let m = lobe.m_inv.inverse();
-        // The horizon maps to the plane with normal n = M^T e_z of the clamped cosine, whose
-        // mass on its side is (1 + n.z / |n|) / 2 (as `fit::cell::horizon_mass`).
-        let n = m.row(2);
-        let horizon_mass = if n.length() > 0.0 { 0.5 * (1.0 + n.z / n.length()) } else { 0.0 };
+        // Tables are only checked finite, and bilinear filtering could in principle land on a
+        // singular matrix: then there is no direction to map back, the horizon mass is 0 and
+        // every light gets the lobe average (the split), never NaN.
+        let invertible = lobe.m_inv.determinant().is_normal();
+        let m = if invertible { lobe.m_inv.inverse() } else { DMat3::ZERO };
+        let horizon_mass = if invertible { horizon_mass(lobe.m_inv) } else { 0.0 };
         Self { m_inv: lobe.m_inv, m, view, norm, lobe_weight, horizon_mass }
+    }
+
+    /// The LTC's mass above the horizon ([`horizon_mass`]): the integral of a light that holds
+    /// the whole lobe.
+    #[must_use]
+    pub fn horizon_mass(&self) -> f64 {
+        self.horizon_mass
     }
 
     /// The light's integral and weight (light clipped to the horizon first, as
@@ -108,6 +116,25 @@ impl LightFresnelLobe {
         // The share of the lobe's mass above the horizon that the light holds.
         let share = if self.horizon_mass > 0.0 { (integral / self.horizon_mass).min(1.0) } else { 1.0 };
         LightFresnel { integral, norm: self.norm, weight: share * self.lobe_weight + (1.0 - share) * light_weight }
+    }
+}
+
+/// The specular of `polygon` with `fresnel`: [`SpecularLobe::integrate`] (as
+/// [`crate::shade()`]) for [`Fresnel::Split`], [`specular_light_fresnel`] for
+/// [`Fresnel::PerLight`].
+#[must_use]
+pub fn specular_with(
+    table: &LtcTable,
+    alpha: f64,
+    f0: f64,
+    view: DVec3,
+    polygon: &Polygon,
+    sides: Sides,
+    fresnel: Fresnel,
+) -> f64 {
+    match fresnel {
+        Fresnel::Split => SpecularLobe::new(table, alpha, f0, view).integrate(polygon, sides),
+        Fresnel::PerLight => specular_light_fresnel(table, alpha, f0, view, polygon, sides),
     }
 }
 

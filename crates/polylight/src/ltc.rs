@@ -9,6 +9,17 @@ use crate::polygon::{Polygon, Sides, transformed_form_factor};
 use glam::{DMat3, DVec2, DVec3};
 use std::f64::consts::FRAC_1_PI;
 
+/// The mass `∫_{z>0} D` of the LTC with inverse matrix `m_inv` above the horizon, in closed
+/// form: the horizon maps to the half-space `{w_o : n . w_o > 0}`, `n = M^T e_z`, of the
+/// clamped cosine, whose mass there is `(1 + n.z / |n|) / 2`. 0 for a matrix without a finite
+/// inverse.
+#[must_use]
+pub fn horizon_mass(m_inv: DMat3) -> f64 {
+    let n = m_inv.inverse().row(2);
+    let mass = 0.5 * (1.0 + n.z / n.length());
+    if mass.is_finite() { mass } else { 0.0 }
+}
+
 /// An LTC: the matrix `M`, its inverse and `|det M^-1|`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Ltc {

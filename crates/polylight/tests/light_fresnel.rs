@@ -1,10 +1,11 @@
 //! Per-light Fresnel (`polylight::light_fresnel`): its two limits (a light holding the whole
 //! lobe shades as the table's split does; a small light gets the Schlick weight at its own
 //! direction), f0 = 1 unchanged, and zeros. Its accuracy against the Monte Carlo ground truth
-//! is in `polylight-validation` (`tests/accuracy.rs`, `tests/light_fresnel.rs`).
+//! is in `polylight-validation` (`tests/accuracy.rs`) and `polylight eval` (`tests/eval.rs`).
 
 use glam::DVec3;
 use polylight::brdf::schlick_weight;
+use polylight::fit::cell::horizon_mass;
 use polylight::{LightFresnelLobe, LtcTable, Polygon, Sides, SpecularLobe, specular_light_fresnel};
 
 /// A square of half-side `half` centred at unit direction `dir`, one unit away, facing the
@@ -19,8 +20,13 @@ fn square_facing_origin(dir: DVec3, half: f64) -> Polygon {
 }
 
 fn view(theta_deg: f64) -> DVec3 {
+    view_at(theta_deg, 0.0)
+}
+
+/// The view at `theta_deg` from the normal and azimuth `phi` radians.
+fn view_at(theta_deg: f64, phi: f64) -> DVec3 {
     let t = theta_deg.to_radians();
-    DVec3::new(t.sin(), 0.0, t.cos())
+    DVec3::new(t.sin() * phi.cos(), t.sin() * phi.sin(), t.cos())
 }
 
 const CASES: [(f64, f64); 6] = [(0.05, 20.0), (0.05, 80.0), (0.3, 45.0), (0.3, 85.0), (0.8, 10.0), (0.8, 88.0)];
@@ -34,6 +40,12 @@ fn a_light_over_the_whole_hemisphere_shades_as_the_split_does() {
     let ceiling = Polygon::new(&ceiling).unwrap();
     let table = LtcTable::ggx();
     for (alpha, theta) in CASES {
+        // The share the light holds is I / h: 1 to within the uncovered sliver.
+        let lobe = LightFresnelLobe::new(table, alpha, view(theta));
+        let m_inv = SpecularLobe::unit(table, alpha, view(theta)).0.m_inv;
+        assert_eq!(lobe.horizon_mass(), horizon_mass(m_inv), "alpha {alpha} view {theta}");
+        let share = lobe.integrate(&ceiling, Sides::Two).integral / lobe.horizon_mass();
+        assert!((share - 1.0).abs() < 1e-3, "alpha {alpha} view {theta}: share {share}");
         let split = SpecularLobe::new(table, alpha, 0.04, view(theta)).integrate(&ceiling, Sides::Two);
         let per_light = specular_light_fresnel(table, alpha, 0.04, view(theta), &ceiling, Sides::Two);
         let rel = (per_light - split).abs() / split;
@@ -45,11 +57,15 @@ fn a_light_over_the_whole_hemisphere_shades_as_the_split_does() {
 fn a_small_light_gets_the_schlick_weight_at_its_direction() {
     let table = LtcTable::ggx();
     let mut checked = 0;
-    for (alpha, theta) in CASES {
-        let v = view(theta);
+    // At azimuth 0 the table's frame is the local one; at 2.2 radians the lookup's rotation
+    // about the normal must be undone exactly.
+    for ((alpha, theta), phi) in CASES.into_iter().flat_map(|c| [(c, 0.0), (c, 2.2)]) {
+        let v = view_at(theta, phi);
         let lobe = LightFresnelLobe::new(table, alpha, v);
+        let turn = glam::DMat3::from_rotation_z(phi);
         // Mirror side near the horizon, overhead, and toward the viewer.
         for dir in [DVec3::new(-0.95, 0.1, 0.3), DVec3::new(0.1, -0.2, 1.0), DVec3::new(0.6, 0.3, 0.5)] {
+            let dir = turn * dir;
             let light = square_facing_origin(dir, 1e-3);
             let got = lobe.integrate(&light, Sides::One);
             if got.integral == 0.0 {
@@ -68,7 +84,7 @@ fn a_small_light_gets_the_schlick_weight_at_its_direction() {
             );
         }
     }
-    assert!(checked >= 15, "only {checked} of 18 lights lit");
+    assert!(checked >= 30, "only {checked} of 36 lights lit");
 }
 
 #[test]

@@ -104,14 +104,7 @@ impl Default for CellFitSettings {
     }
 }
 
-/// The mass `∫_{z>0} D` of the LTC with inverse matrix `m_inv` above the horizon, in closed
-/// form: the horizon maps to the half-space `{w_o : n . w_o > 0}`, `n = M^T e_z`, of the
-/// clamped cosine, whose mass there is `(1 + n.z / |n|) / 2`.
-#[must_use]
-pub fn horizon_mass(m_inv: DMat3) -> f64 {
-    let n = m_inv.inverse().row(2);
-    0.5 * (1.0 + n.z / n.length())
-}
+pub use crate::ltc::horizon_mass;
 
 /// Views more grazing than this (about 70 degrees) fit with twice the metric's directions per
 /// axis. Measured with the validation crate: at 32x32 + 16x16 directions the stage-2 tilt
