@@ -6,7 +6,7 @@ mod shape;
 use crate::textured::{self, Channels, TextureCache};
 use anyhow::{Context, Result};
 use glam::DVec3;
-use polylight::{FrameError, Fresnel, LtcTable, Polygon, ShadingFrame, Sides};
+use polylight::{FrameError, Fresnel, LobeShape, LtcTable, Polygon, ShadingFrame, Sides, SpecularMode};
 use polylight_reference::ReferenceError;
 use polylight_reference::TexturedError;
 use query::Query;
@@ -56,7 +56,7 @@ Unknown or duplicate fields are errors.
 Output: one JSON line per query, in input order:
   {\"id\": ..., \"specular\": S, \"diffuse\": D}
 S is the LTC estimate of the integral over the light of f_GGX cos (Schlick Fresnel from f0, weighed
-as --fresnel says), D is (1/pi) times the integral of cos over the light clipped to the hemisphere; the light has radiance
+as --fresnel says; the lobe as --lobe says), D is (1/pi) times the integral of cos over the light clipped to the hemisphere; the light has radiance
 1. With --reference the answer also holds \"specular_ref\", \"specular_stderr\", \"diffuse_ref\" and
 \"diffuse_stderr\": Monte Carlo ground truth and its standard error (MIS, --samples per
 technique, the seed of line n derived from --seed and n, so the output does not depend on the
@@ -85,6 +85,12 @@ pub struct EvalArgs {
     /// lights only, untextured; more accurate at grazing views).
     #[arg(long, value_enum, default_value_t = FresnelArg::Split)]
     fresnel: FresnelArg,
+    /// What the specular takes for the lobe: `ltc`, the table's LTC alone (what engines do), or
+    /// `per-light`, the LTC scaled by the true GGX lobe's ratio to it at the light's direction
+    /// (polygon lights only, untextured; more accurate off the peak, in the tail and at the
+    /// horizon).
+    #[arg(long, value_enum, default_value_t = LobeArg::Ltc)]
+    lobe: LobeArg,
 }
 
 /// `--fresnel` (clap needs its own value enum beside `polylight::Fresnel`).
@@ -93,16 +99,31 @@ pub enum FresnelArg {
     /// The table's split: `f0 norm + (1 - f0) fresnel`.
     #[default]
     Split,
-    /// Per-light Fresnel (`polylight::LightFresnelLobe`).
+    /// Per-light Fresnel (`polylight::Fresnel::PerLight`).
     PerLight,
 }
 
-impl From<FresnelArg> for Fresnel {
-    fn from(f: FresnelArg) -> Self {
-        match f {
+/// `--lobe` (beside `polylight::LobeShape`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum LobeArg {
+    /// The table's LTC alone.
+    #[default]
+    Ltc,
+    /// The LTC times the true lobe's ratio to it at the light (`polylight::LobeShape::PerLight`).
+    PerLight,
+}
+
+impl EvalArgs {
+    fn mode(&self) -> SpecularMode {
+        let fresnel = match self.fresnel {
             FresnelArg::Split => Fresnel::Split,
             FresnelArg::PerLight => Fresnel::PerLight,
-        }
+        };
+        let lobe = match self.lobe {
+            LobeArg::Ltc => LobeShape::Ltc,
+            LobeArg::PerLight => LobeShape::PerLight,
+        };
+        SpecularMode { fresnel, lobe }
     }
 }
 
@@ -117,7 +138,7 @@ pub fn run(args: &EvalArgs) -> Result<ExitCode> {
         None => LtcTable::ggx(),
     };
     let reference = args.reference.then_some(ReferenceSettings { samples: args.samples, seed: args.seed });
-    let evaluator = Evaluator { table, reference, fresnel: args.fresnel.into(), textures: TextureCache::default() };
+    let evaluator = Evaluator { table, reference, mode: args.mode(), textures: TextureCache::default() };
 
     let mut input = io::stdin().lock();
     let mut output = BufWriter::with_capacity(1 << 16, io::stdout().lock());
@@ -160,7 +181,7 @@ struct ReferenceSettings {
 struct Evaluator<'t> {
     table: &'t LtcTable,
     reference: Option<ReferenceSettings>,
-    fresnel: Fresnel,
+    mode: SpecularMode,
     textures: TextureCache,
 }
 
@@ -249,9 +270,10 @@ impl Evaluator<'_> {
             FrameError::Normal(_) => format!("field `normal`: {e}"),
             FrameError::View(_) | FrameError::BelowHorizon { .. } => format!("field `view`: {e}"),
         })?;
-        let per_light_only = |what: &str| format!("--fresnel per-light shades polygon lights only, not {what}");
+        let per_light_only =
+            |what: &str| format!("--fresnel per-light and --lobe per-light shade polygon lights only, not {what}");
         if let Some(shape) = &query.shape {
-            if self.fresnel == Fresnel::PerLight {
+            if self.mode != SpecularMode::TABLE {
                 return Err(format!("field `shape`: {}", per_light_only("shapes")));
             }
             return self.shape(number, query, shape, &frame);
@@ -265,12 +287,12 @@ impl Evaluator<'_> {
         let sides = if query.two_sided { Sides::Two } else { Sides::One };
         let view = frame.local_view();
         if let Some(path) = &query.texture {
-            if self.fresnel == Fresnel::PerLight {
+            if self.mode != SpecularMode::TABLE {
                 return Err(format!("field `texture`: {}", per_light_only("textured lights")));
             }
             return self.textured(number, query, path, polygon, local, sides, view);
         }
-        let specular = polylight::specular_with(self.table, alpha, query.f0, view, &polygon, sides, self.fresnel);
+        let specular = polylight::specular_with(self.table, alpha, query.f0, view, &polygon, sides, self.mode);
         let diffuse = polylight::polygon::form_factor(&polygon, sides);
         let reference = match self.reference {
             None => None,

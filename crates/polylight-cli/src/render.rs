@@ -1,8 +1,9 @@
 //! `polylight render`: render a scene to EXR or PNG.
 
 use anyhow::{Context, Result};
-use polylight::Horizon;
+use polylight::{Horizon, SpecularMode};
 use polylight_gpu::{GpuError, GpuRenderer};
+use polylight_render::cpu::render_cpu_scalar_with;
 use polylight_render::{HdrImage, ImageFormat, Scene, render_cpu_with, write_image};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -38,6 +39,17 @@ impl From<HorizonArg> for Horizon {
     }
 }
 
+/// How the specular of polygon lights is shaded (`polylight::SpecularMode`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum SpecularArg {
+    /// The table alone (split Fresnel, the LTC's lobe): real time, what engines do.
+    #[default]
+    Table,
+    /// Schlick weight and lobe at each light (`SpecularMode::PER_LIGHT`): more accurate; the
+    /// CPU's f64 renderer only, exact horizon clipping.
+    PerLight,
+}
+
 /// Arguments of `polylight render`.
 #[derive(clap::Args)]
 pub struct RenderArgs {
@@ -59,6 +71,10 @@ pub struct RenderArgs {
     /// Horizon treatment of polygon lights (both renderers; shape lights keep their own).
     #[arg(long, value_enum, default_value_t = HorizonArg::Clip)]
     horizon: HorizonArg,
+    /// Specular of polygon lights: `table` (both renderers) or `per-light` (the CPU's f64
+    /// renderer, with --horizon clip).
+    #[arg(long, value_enum, default_value_t = SpecularArg::Table)]
+    specular: SpecularArg,
 }
 
 impl RenderArgs {
@@ -72,6 +88,7 @@ impl RenderArgs {
             width: 1280,
             height: 720,
             horizon: HorizonArg::Clip,
+            specular: SpecularArg::Table,
         }
     }
 }
@@ -84,7 +101,16 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
         None => Scene::default_scene(),
     };
     let horizon = Horizon::from(args.horizon);
+    if args.specular == SpecularArg::PerLight {
+        // Refused before the scene is read: neither the GPU nor the f32 kernel shade per light.
+        anyhow::ensure!(
+            args.backend != Some(Backend::Gpu),
+            "--specular per-light renders on the CPU only (its f64 renderer), not with --backend gpu"
+        );
+        anyhow::ensure!(horizon == Horizon::Clip, "--specular per-light needs --horizon clip (exact clipping)");
+    }
     let gpu = match args.backend {
+        _ if args.specular == SpecularArg::PerLight => None,
         Some(Backend::Cpu) => None,
         Some(Backend::Gpu) => Some(GpuRenderer::new().context("--backend gpu")?),
         None => match GpuRenderer::new() {
@@ -108,6 +134,10 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
                 .render_detailed(&scene, args.width, args.height)
                 .with_context(|| format!("rendering {} on the GPU", scene_name(args)))?;
             (render.image, render.non_finite_pixels, "the GPU")
+        }
+        None if args.specular == SpecularArg::PerLight => {
+            let render = render_cpu_scalar_with(&scene, args.width, args.height, SpecularMode::PER_LIGHT);
+            (render.image, render.non_finite_pixels, "the CPU (f64, per-light specular)")
         }
         None => {
             let render = render_cpu_with(&scene, args.width, args.height, horizon);

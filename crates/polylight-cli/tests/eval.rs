@@ -666,3 +666,40 @@ fn per_light_fresnel_is_nearer_the_reference_at_grazing_views() {
     assert!(error(&refused.lines[0]).contains("field `shape`"), "{}", refused.lines[0]);
     assert!(error(&refused.lines[1]).contains("field `texture`: --fresnel per-light"), "{}", refused.lines[1]);
 }
+
+/// A small light beside the lobe (azimuth 90 degrees, elevation 30) of a 70-degree view, alpha
+/// 0.3, f0 = 1 so Fresnel plays no part: the table's LTC is 68% off there (measured), `--lobe
+/// per-light` must land much nearer the Monte Carlo reference. Shapes are refused by name.
+#[test]
+fn per_light_lobe_is_nearer_the_reference_beside_the_lobe() {
+    let theta = 70f64.to_radians();
+    let view = [theta.sin(), 0.0, theta.cos()];
+    let e = 30f64.to_radians();
+    let c = DVec3::new(0.0, e.cos(), e.sin());
+    let u = DVec3::X * 0.1;
+    let w = c.cross(DVec3::X).normalize() * 0.1;
+    let polygon: Vec<[f64; 3]> = [c - u - w, c + u - w, c + u + w, c - u + w].iter().map(|p| p.to_array()).collect();
+    let query = json!({ "alpha": 0.3, "f0": 1.0, "view": view, "polygon": polygon, "two_sided": true });
+    let args = ["--reference", "--samples", "262144"];
+    let ltc = eval(&args, jsonl(std::slice::from_ref(&query)));
+    let per_light = eval(&[&args[..], &["--lobe", "per-light"]].concat(), jsonl(&[query]));
+    assert_eq!((ltc.status, per_light.status), (0, 0), "{} {}", ltc.stderr, per_light.stderr);
+    let (l, p) = (&ltc.lines[0], &per_light.lines[0]);
+    let reference = num(l, "specular_ref");
+    assert!(num(l, "specular_stderr") < 0.01 * reference, "noisy reference: {l}");
+    assert_eq!(num(l, "diffuse"), num(p, "diffuse"), "the diffuse must not change");
+    let (ltc_error, per_light_error) =
+        ((num(l, "specular") / reference - 1.0).abs(), (num(p, "specular") / reference - 1.0).abs());
+    println!("LTC error {ltc_error:.3}, per-light lobe error {per_light_error:.3}");
+    assert!(ltc_error > 0.3, "the LTC alone is already near: {l}");
+    assert!(per_light_error < 0.25 * ltc_error, "LTC {l} per-light lobe {p}");
+
+    let sphere = json!({ "alpha": 0.3, "view": view, "shape": "sphere", "center": [0.0, 0.0, 3.0], "radius": 1.0 });
+    let refused = eval(&["--lobe", "per-light"], jsonl(&[sphere]));
+    assert_eq!(refused.status, 1);
+    assert!(
+        error(&refused.lines[0]).contains("field `shape`: --fresnel per-light and --lobe per-light"),
+        "{}",
+        refused.lines[0]
+    );
+}

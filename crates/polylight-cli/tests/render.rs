@@ -159,3 +159,37 @@ fn horizon_option_reaches_the_gpu() {
     let mean = sum / f64::from(count.max(1));
     assert!(count > 1000 && mean < 0.01, "GPU vs CPU sphere mode: mean relative difference {mean:.2e} over {count}");
 }
+
+/// `--specular per-light` renders with the CPU's f64 renderer in `SpecularMode::PER_LIGHT`
+/// (bit for bit through the f32 EXR) with or without `--backend cpu`, and differs from the
+/// table's image; the GPU and the sphere approximation are refused by name.
+#[test]
+fn specular_option_renders_per_light_on_the_cpu() {
+    use polylight::SpecularMode;
+    use polylight_render::Scene;
+    use polylight_render::cpu::render_cpu_scalar_with;
+    use polylight_render::image_in::read_linear_image;
+    let dir = TempDir::new("specular");
+    let want = render_cpu_scalar_with(&Scene::default_scene(), 64, 36, SpecularMode::PER_LIGHT).image;
+    let want: Vec<[f64; 3]> = want.pixels.iter().map(|p| p.map(f64::from)).collect();
+    for backend in [&["--backend", "cpu"][..], &[]] {
+        let file = dir.path("per_light.exr");
+        let args = ["--width", "64", "--height", "36", "--specular", "per-light", "--out", file.to_str().unwrap()];
+        let out = render(&[backend, &args[..]].concat(), dir.dir());
+        assert!(out.status.success(), "{backend:?}: {}", stderr(&out));
+        assert!(stderr(&out).contains("on the CPU (f64, per-light specular)"), "{}", stderr(&out));
+        assert_eq!(read_linear_image(&file).unwrap_or_else(|e| panic!("{e}")).rgb, want, "{backend:?}");
+    }
+    let table = dir.path("table.exr");
+    let out =
+        render(&["--backend", "cpu", "--width", "64", "--height", "36", "--out", table.to_str().unwrap()], dir.dir());
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_ne!(read_linear_image(&table).unwrap().rgb, want, "per-light gave the table's image");
+    for (extra, says) in [(["--backend", "gpu"], "--backend gpu"), (["--horizon", "sphere"], "--horizon clip")] {
+        let out = render(
+            &[&["--width", "8", "--height", "8", "--specular", "per-light"][..], &extra[..]].concat(),
+            dir.dir(),
+        );
+        assert!(!out.status.success() && stderr(&out).contains(says), "{extra:?}: {}", stderr(&out));
+    }
+}

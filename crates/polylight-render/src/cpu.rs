@@ -40,7 +40,7 @@ use glam::{DMat3, DVec3};
 use polylight::horizon::transformed_sphere_form_factor;
 use polylight::polygon::form_factor;
 use polylight::texture::{TexturedQuad, textured_form_factor};
-use polylight::{Horizon, LtcTable, ShadingFrame, Sides, SpecularLobe};
+use polylight::{Horizon, LtcTable, PerLightLobe, Polygon, ShadingFrame, Sides, SpecularLobe, SpecularMode};
 use rayon::prelude::*;
 
 /// A CPU-rendered image and what went wrong while making it.
@@ -319,6 +319,15 @@ impl RowHits for GBufferRow<'_> {
 /// that [`render_cpu`]'s kernel is tested against, and the baseline of its benchmark.
 #[must_use]
 pub fn render_cpu_scalar(scene: &Scene, width: u32, height: u32) -> CpuRender {
+    render_cpu_scalar_with(scene, width, height, SpecularMode::TABLE)
+}
+
+/// [`render_cpu_scalar`] with the specular of the untextured polygon lights in `mode`
+/// ([`shade_point_in`]): [`SpecularMode::TABLE`] is [`render_cpu_scalar`] bit for bit, the
+/// per-light modes take the Schlick weight and the lobe at each light (`polylight::per_light`).
+/// In f64 on every pixel: for accuracy studies and offline images, not real time.
+#[must_use]
+pub fn render_cpu_scalar_with(scene: &Scene, width: u32, height: u32, mode: SpecularMode) -> CpuRender {
     let rays = CameraRays::new(&scene.camera, width, height);
     let geometry = SceneGeometry::new(scene);
     let table = LtcTable::ggx();
@@ -332,7 +341,7 @@ pub fn render_cpu_scalar(scene: &Scene, width: u32, height: u32) -> CpuRender {
             for (x, pixel) in row.iter_mut().enumerate() {
                 let ray = rays.ray(x as u32, y as u32);
                 let Some(hit) = geometry.intersect(&ray) else { continue };
-                let rgb = shade_point(scene, table, &hit, ray.origin).as_vec3().to_array();
+                let rgb = shade_point_in(scene, table, &hit, ray.origin, mode).as_vec3().to_array();
                 if rgb.iter().all(|c| c.is_finite()) {
                     *pixel = rgb;
                 } else {
@@ -370,6 +379,30 @@ pub fn shade_point_with(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3, 
     radiance + point.scalar_only_lights(scene)
 }
 
+/// [`shade_point`] with the specular of the untextured polygon lights in `mode`: for
+/// [`SpecularMode::TABLE`] the same bits; otherwise `polylight::PerLightLobe` per light (the
+/// table looked up once per point), its Schlick weight and lobe ratio applied per colour
+/// channel. Textured quads and shape lights are shaded as [`shade_point`] does.
+#[must_use]
+pub fn shade_point_in(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3, mode: SpecularMode) -> DVec3 {
+    if mode == SpecularMode::TABLE {
+        return shade_point(scene, table, hit, eye);
+    }
+    let Some(point) = PointShading::new(scene, table, hit, eye) else { return DVec3::ZERO };
+    let material = &scene.materials[hit.material];
+    let lobe = PerLightLobe::new(table, material.alpha(), point.local_view);
+    let f0 = material.f0();
+    let mut radiance = DVec3::ZERO;
+    for light in scene.lights.iter().filter(|l| l.texture.is_none()) {
+        let Some((polygon, sides)) = point.local_polygon(light) else { continue };
+        let terms = lobe.integrate(&polygon, sides, mode);
+        let specular = f0.to_array().map(|f0| terms.specular(f0));
+        radiance +=
+            light.radiance() * (point.diffuse_color * form_factor(&polygon, sides) + DVec3::from_array(specular));
+    }
+    radiance + point.scalar_only_lights(scene)
+}
+
 /// What [`render_cpu`]'s kernel leaves out, at one point: the textured quads and shape lights of
 /// `scene`, in f64 exactly as [`shade_point`] computes them (0 when there are none).
 #[must_use]
@@ -387,6 +420,8 @@ struct PointShading {
     position: DVec3,
     to_local: DMat3,
     lobe: SpecularLobe,
+    /// The unit view in the local frame.
+    local_view: DVec3,
     /// `f0 norm + (1 - f0) fresnel` per channel.
     specular_albedo: DVec3,
     diffuse_color: DVec3,
@@ -406,23 +441,30 @@ impl PointShading {
             position: hit.position,
             to_local: frame.to_local_matrix(),
             lobe,
+            local_view: frame.local_view(),
             specular_albedo: f0 * norm + (DVec3::ONE - f0) * fresnel,
             diffuse_color: material.diffuse_color(),
         })
     }
 
-    /// An untextured polygon light.
-    fn polygon(&self, light: &Light, horizon: Horizon) -> DVec3 {
+    /// An untextured polygon light in the local frame, or `None` where it gives exactly 0.
+    fn local_polygon(&self, light: &Light) -> Option<(Polygon, Sides)> {
         let sides = if light.two_sided { Sides::Two } else { Sides::One };
         // One-sided and seen from behind or edge-on: exactly 0, as polylight gives.
         if sides == Sides::One && (self.position - light.vertices[0]).dot(light.normal()) <= 0.0 {
-            return DVec3::ZERO;
+            return None;
         }
         let polygon = light.polygon.relative_to(self.position, self.to_local);
         // Entirely below the horizon: exactly 0 too.
         if polygon.vertices().iter().all(|v| v.z <= 0.0) {
-            return DVec3::ZERO;
+            return None;
         }
+        Some((polygon, sides))
+    }
+
+    /// An untextured polygon light.
+    fn polygon(&self, light: &Light, horizon: Horizon) -> DVec3 {
+        let Some((polygon, sides)) = self.local_polygon(light) else { return DVec3::ZERO };
         let integral = self.lobe.integrate_with(&polygon, sides, horizon);
         let diffuse = match horizon {
             Horizon::Clip => form_factor(&polygon, sides),

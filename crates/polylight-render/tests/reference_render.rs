@@ -2,9 +2,11 @@
 //! determinism, the EXR it writes, and the LTC renderer measured against it.
 
 use glam::DVec3;
+use polylight::SpecularMode;
 use polylight::polygon::form_factor;
 use polylight::{ShadingFrame, Sides};
 use polylight_reference::{Query, specular_mis};
+use polylight_render::cpu::render_cpu_scalar_with;
 use polylight_render::reference_render::{SIGNIFICANT_FRACTION, Terms, luminance, mean_luminance};
 use polylight_render::{
     CameraRays, HdrImage, ReferenceRender, ReferenceSettings, Scene, SceneGeometry, render_cpu, render_reference,
@@ -279,10 +281,18 @@ fn pick(values: &[f64], indices: &[usize]) -> Vec<f64> {
     indices.iter().map(|&i| values[i]).collect()
 }
 
+/// Mean and p90 of the relative error against the reference, over the significant pixels.
+#[derive(Clone, Copy, Debug)]
+struct ImageError {
+    mean: f64,
+    p90: f64,
+}
+
 /// LTC (the CPU renderer) against the reference on the default scene, and the reference's
 /// shadows. `spp` sets the reference noise (`shadow_spp` that of the shadowed reference);
-/// returns (mean, p90) of the LTC error.
-fn ltc_against_reference(width: u32, height: u32, spp: u32, shadow_spp: u32) -> (f64, f64) {
+/// returns the LTC error of the table's shading and of the per-light shading
+/// (`SpecularMode::PER_LIGHT`, the f64 renderer).
+fn ltc_against_reference(width: u32, height: u32, spp: u32, shadow_spp: u32) -> (ImageError, ImageError) {
     let scene = Scene::default_scene();
     let base = ReferenceSettings { width, height, samples_per_pixel: spp, ..ReferenceSettings::default() };
     let reference = render_reference(&scene, &base, |_| {}).unwrap();
@@ -303,6 +313,10 @@ fn ltc_against_reference(width: u32, height: u32, spp: u32, shadow_spp: u32) -> 
         })
         .collect();
     let (noise_mean, noise_p90) = mean_p90(noise);
+    let per_light = render_cpu_scalar_with(&scene, width, height, SpecularMode::PER_LIGHT);
+    assert_eq!(per_light.non_finite_pixels, 0);
+    let (per_light_mean, per_light_p90) = mean_p90(pick(&relative_errors(&per_light.image, &reference.mean), &pixels));
+    eprintln!("per-light specular (f64 renderer): relative error mean {per_light_mean:.4}, p90 {per_light_p90:.4}");
     eprintln!(
         "default scene {width}x{height}, {spp} spp, {} of {} pixels significant: LTC relative error mean {:.4}, p90 {:.4}; \
          reference relative standard error mean {noise_mean:.4}, p90 {noise_p90:.4}",
@@ -347,24 +361,34 @@ fn ltc_against_reference(width: u32, height: u32, spp: u32, shadow_spp: u32) -> 
         region.len()
     );
     assert!(region.len() > pixels.len() / 50, "shadows are cast: {} pixels", region.len());
-    (mean, p90)
+    (ImageError { mean, p90 }, ImageError { mean: per_light_mean, p90: per_light_p90 })
 }
+
+/// Per-light shading must beat the table's on the default scene by this, mean and p90.
+const PER_LIGHT_GAIN: f64 = 0.6;
 
 #[test]
 fn ltc_is_close_to_the_reference_on_the_default_scene() {
-    let (mean, p90) = ltc_against_reference(96, 54, 2048, 256);
+    let (table, per_light) = ltc_against_reference(96, 54, 2048, 256);
+    let ImageError { mean, p90 } = table;
     // Bounds: measured here mean 0.030, p90 0.077 (reference noise 0.006), with about 1.6x
     // margin for changes of the renderers that keep them correct. The LTC fit's own specular
     // error is 5% median, 60% p90 over its 1440 test configurations (README), most of them far
     // harsher than this scene (grazing views, slivers of lights at the horizon); diffuse is exact.
     assert!(mean < 0.05, "mean relative error {mean}");
     assert!(p90 < 0.12, "p90 relative error {p90}");
+    // Per light the specular is nearer the reference (PER_LIGHT_GAIN).
+    println!("table {table:?}, per light {per_light:?}");
+    assert!(
+        per_light.mean < PER_LIGHT_GAIN * mean && per_light.p90 < PER_LIGHT_GAIN * p90,
+        "per-light {per_light:?} against the table's {table:?}"
+    );
 }
 
 #[test]
 #[ignore = "long: the default scene at 320x180 with 8192 spp (minutes)"]
 fn ltc_is_close_to_the_reference_on_the_default_scene_long() {
-    let (mean, p90) = ltc_against_reference(320, 180, 8192, 1024);
+    let (ImageError { mean, p90 }, _) = ltc_against_reference(320, 180, 8192, 1024);
     // The bounds of the default-suite test.
     assert!(mean < 0.05, "mean relative error {mean}");
     assert!(p90 < 0.12, "p90 relative error {p90}");

@@ -7,15 +7,15 @@
 //! written to `CACHE.json` the first time and read back afterwards (it records the configs,
 //! samples and seed, and is refused if they differ); each table (the shipped one when none is
 //! named) is then scored in well under a second; the name `fit` fits the default table in this
-//! process first (`FIT_OUT=FILE` keeps it). Each table is scored with the split Fresnel and
-//! with per-light Fresnel (`polylight::Fresnel`; `FRESNEL=split` or `FRESNEL=per-light` keeps
-//! one). `FULL=1` prints the whole report instead of the
-//! bucket table; `DUMP=PREFIX` writes each table's per-config errors to `PREFIX.K.tsv`. For
+//! process first (`FIT_OUT=FILE` keeps it). Each table is scored in each specular mode
+//! (`polylight::SpecularMode`: `table`, `per-light-fresnel`, `per-light-lobe`, `per-light`;
+//! `SPECULAR=a,b` keeps those). `FULL=1` prints the whole report instead of the bucket table; `DUMP=PREFIX` writes
+//! each table's per-config errors to `PREFIX.K.MODE.tsv`. For
 //! fitter development: judge candidates on one seed, confirm on another (the per-bucket p90 of
 //! about 150 configs moves by up to 0.3x of the published table's between seeds 1 and 2).
 
-use polylight::Fresnel;
 use polylight::LtcTable;
+use polylight::SpecularMode;
 use polylight_reference::Estimate;
 use polylight_validation::{
     AccuracyReport, ConfigOutcome, Status, generate_configs, load_published_table, published_table_path,
@@ -155,16 +155,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             named.push((t.clone(), LtcTable::read(Path::new(t))?));
         }
     }
-    let modes: Vec<Fresnel> = match std::env::var("FRESNEL").as_deref() {
-        Ok("split") => vec![Fresnel::Split],
-        Ok("per-light") => vec![Fresnel::PerLight],
-        Ok(other) => return Err(format!("FRESNEL={other}: expected split or per-light").into()),
-        Err(_) => vec![Fresnel::Split, Fresnel::PerLight],
+    let lobe_only = SpecularMode { lobe: polylight::LobeShape::PerLight, ..SpecularMode::TABLE };
+    let all = [SpecularMode::TABLE, SpecularMode::PER_LIGHT_FRESNEL, lobe_only, SpecularMode::PER_LIGHT];
+    let modes: Vec<SpecularMode> = match std::env::var("SPECULAR") {
+        Ok(names) => names
+            .split(',')
+            .map(|n| {
+                all.into_iter()
+                    .find(|m| m.name() == n)
+                    .ok_or(format!("SPECULAR={n}: expected one of {}", all.map(|m| m.name()).join(", ")))
+            })
+            .collect::<Result<_, _>>()?,
+        Err(_) => all.to_vec(),
     };
-    for (k, (name, table), fresnel) in named.iter().enumerate().flat_map(|(k, n)| modes.iter().map(move |m| (k, n, *m)))
-    {
-        let report = score_with(table, Some(&published), &configs, &references, samples, seed, fresnel);
-        let name = &format!("{name} ({fresnel:?} Fresnel)");
+    for (k, (name, table), mode) in named.iter().enumerate().flat_map(|(k, n)| modes.iter().map(move |m| (k, n, *m))) {
+        let report = score_with(table, Some(&published), &configs, &references, samples, seed, mode);
+        let name = &format!("{name} ({mode} specular)");
         if let Some(dump) = std::env::var_os("DUMP") {
             // One line per compared config, for analysis elsewhere.
             let mut text = String::from("index\talpha\ttheta\tplacement\tcoverage\tref\tours\tpublished\tlabel\n");
@@ -182,7 +188,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     o.description
                 );
             }
-            std::fs::write(Path::new(&dump).with_extension(format!("{k}.{fresnel:?}.tsv")), text)?;
+            std::fs::write(Path::new(&dump).with_extension(format!("{k}.{mode}.tsv")), text)?;
         }
         if std::env::var_os("FULL").is_some() {
             println!("{report}");

@@ -23,7 +23,7 @@
 
 use crate::configs::{ALPHA_BUCKETS, Config, Placement, VIEW_BUCKETS_DEG, mix};
 use polylight::polygon::form_factor;
-use polylight::{Fresnel, LtcTable, specular_with};
+use polylight::{LtcTable, SpecularMode, specular_with};
 use polylight_reference::{Estimate, diffuse_quadrature, directional_albedo, specular_mis};
 use rayon::prelude::*;
 use std::fmt;
@@ -252,8 +252,8 @@ pub struct AccuracyReport {
     pub table_fingerprint: u64,
     /// Provenance of the published table.
     pub published: Option<String>,
-    /// How both tables' specular weighed Fresnel.
-    pub fresnel: Fresnel,
+    /// How both tables' specular was shaded (Fresnel and lobe, the table's or per light).
+    pub mode: SpecularMode,
     /// Reference samples per technique.
     pub samples: u32,
     /// Base seed.
@@ -363,10 +363,10 @@ pub fn score(
     samples: u32,
     seed: u64,
 ) -> AccuracyReport {
-    score_with(table, published, configs, references, samples, seed, Fresnel::Split)
+    score_with(table, published, configs, references, samples, seed, SpecularMode::TABLE)
 }
 
-/// [`score`] with both tables' specular shaded with `fresnel`.
+/// [`score`] with both tables' specular shaded in `mode`.
 ///
 /// # Panics
 /// As [`score`].
@@ -378,18 +378,15 @@ pub fn score_with(
     references: &[ConfigOutcome],
     samples: u32,
     seed: u64,
-    fresnel: Fresnel,
+    mode: SpecularMode,
 ) -> AccuracyReport {
     let start = Instant::now();
     assert!(
         references.len() == configs.len() && references.iter().zip(configs).all(|(r, c)| r.index == c.index),
         "references do not match the configs"
     );
-    let outcomes: Vec<ConfigOutcome> = configs
-        .par_iter()
-        .zip(references)
-        .map(|(c, r)| shade_outcome(c, r.clone(), table, published, fresnel))
-        .collect();
+    let outcomes: Vec<ConfigOutcome> =
+        configs.par_iter().zip(references).map(|(c, r)| shade_outcome(c, r.clone(), table, published, mode)).collect();
 
     let compared: Vec<&ConfigOutcome> = outcomes.iter().filter(|o| o.status == Status::Compared).collect();
     let row = |name: String, alpha: Option<usize>, view: Option<usize>, keep: &dyn Fn(&ConfigOutcome) -> bool| {
@@ -439,7 +436,7 @@ pub fn score_with(
         table: table.provenance().to_string(),
         table_fingerprint: table_fingerprint(table),
         published: published.map(|p| p.provenance().to_string()),
-        fresnel,
+        mode,
         samples,
         seed,
         rows,
@@ -523,7 +520,7 @@ fn shade_outcome(
     mut outcome: ConfigOutcome,
     table: &LtcTable,
     published: Option<&LtcTable>,
-    fresnel: Fresnel,
+    mode: SpecularMode,
 ) -> ConfigOutcome {
     // An invalid polygon was recorded by the reference half.
     let Ok(polygon) = config.polygon() else { return outcome };
@@ -531,9 +528,9 @@ fn shade_outcome(
         return outcome;
     }
     let (alpha, f0, view, sides) = (config.alpha, config.f0, config.view, config.sides());
-    outcome.ours = specular_with(table, alpha, f0, view, &polygon, sides, fresnel);
+    outcome.ours = specular_with(table, alpha, f0, view, &polygon, sides, mode);
     outcome.diffuse = form_factor(&polygon, sides);
-    outcome.published = published.map(|t| specular_with(t, alpha, f0, view, &polygon, sides, fresnel));
+    outcome.published = published.map(|t| specular_with(t, alpha, f0, view, &polygon, sides, mode));
     outcome
 }
 
@@ -617,7 +614,7 @@ impl fmt::Display for AccuracyReport {
             pct(self.reference_noise.p90),
             pct(self.reference_noise.max)
         )?;
-        writeln!(f, "  fresnel: {:?} (both tables)", self.fresnel)?;
+        writeln!(f, "  specular: {} (both tables)", self.mode)?;
         writeln!(f, "  time: {:.1} s", self.elapsed.as_secs_f64())?;
         writeln!(f)?;
         writeln!(

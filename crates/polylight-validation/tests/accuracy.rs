@@ -13,10 +13,14 @@
 //! 0.3 (alpha 0.1-0.4 at 60-80 degrees p90 0.90x on seed 1, 0.60x on seed 2), and its overall
 //! median is 0.73x, p90 0.87x, with alpha < 0.1 below 60 degrees at 1.05x p90.
 //!
-//! Both sets are also scored with per-light Fresnel (`polylight::Fresnel::PerLight`, same
-//! references, both tables): our table's own error must fall by a margin
+//! Both sets are also scored per light (`polylight::SpecularMode`, same references, both
+//! tables): with per-light Fresnel our table's own error must fall by a margin
 //! ([`PER_LIGHT_MEDIAN_GAIN`], [`PER_LIGHT_P90_GAIN`]) and stay below the published table's
-//! overall (seed 1 at 2^20 samples: 0.59x median, 0.70x p90; seed 2 0.64x, 0.75x).
+//! overall (seed 1 at 2^20 samples: 0.59x median, 0.70x p90; seed 2 0.64x, 0.75x); with the
+//! lobe per light too it must fall again by [`LOBE_GAIN`], and on the thorough set meet the
+//! bar the tables are held to: overall median and p90 at most [`MODE_RATIO`] the published
+//! table's in the same mode, and no bucket's median or p90 above it (seed 1 at 2^20: 0.61x,
+//! 0.65x, worst buckets 0.93x median, 0.83x p90; seed 2 0.64x, 0.56x, 0.92x, 0.95x).
 //!
 //! The default suite (20 configs per cell) is too small for per-bucket medians to be stable, so
 //! it asserts the overall comparison, the diffuse and noise checks, and prints the report.
@@ -30,11 +34,11 @@
 //! Without the published table (a clone has no `../shared`; `POLYLIGHT_PUBLISHED_TABLE` can
 //! point at it) the comparison is skipped with a message.
 
-use polylight::{Fresnel, LtcTable};
+use polylight::{LtcTable, SpecularMode};
 use polylight_validation::accuracy::DIFFUSE_SMALL;
 use polylight_validation::{
-    AccuracyReport, Status, generate_configs, load_published_table, published_table_path, reference_outcomes,
-    run_accuracy, score_with,
+    AccuracyReport, BucketRow, Status, generate_configs, load_published_table, published_table_path,
+    reference_outcomes, run_accuracy, score_with,
 };
 
 /// Default suite: 20 configs per (alpha, view) cell.
@@ -90,7 +94,12 @@ fn check(report: &AccuracyReport, claims: Claims) {
     );
     assert!(report.diffuse.max_abs_error_small <= 1e-5 * DIFFUSE_SMALL, "diffuse: {:?}", report.diffuse);
 
-    for row in &report.rows {
+    // The reference noise must be well below the error of every row a claim is made about:
+    // the buckets for bucket claims, the whole set for the overall one (per light, the default
+    // suite's smallest bucket medians, about 0.07%, come within 3x of its 0.03% noise).
+    let overall_row = std::slice::from_ref(report.overall());
+    let judged_rows = if claims == Claims::Buckets { &report.rows[..] } else { overall_row };
+    for row in judged_rows {
         let pub_median = row.published.map_or(f64::INFINITY, |p| p.median);
         let judged = row.ours.median.min(pub_median);
         assert!(
@@ -107,58 +116,81 @@ fn check(report: &AccuracyReport, claims: Claims) {
     let p = overall.published.expect("a published table was given");
     let mut failures = Vec::new();
     if !(overall.ours.median < p.median && overall.ours.p90 < p.p90) {
-        failures.push(format!(
-            "overall not strictly better: median {:.3}% vs {:.3}%, p90 {:.3}% vs {:.3}%",
-            100.0 * overall.ours.median,
-            100.0 * p.median,
-            100.0 * overall.ours.p90,
-            100.0 * p.p90
-        ));
+        failures.push(format!("overall not strictly better: {}", describe(overall)));
     }
     if claims == Claims::Buckets {
         for row in &report.rows {
             let p = row.published.expect("a published table was given");
-            let describe = || {
-                format!(
-                    "{}: median {:.3}% vs published {:.3}%, p90 {:.3}% vs {:.3}%",
-                    row.name,
-                    100.0 * row.ours.median,
-                    100.0 * p.median,
-                    100.0 * row.ours.p90,
-                    100.0 * p.p90
-                )
-            };
             if row.ours.median >= p.median {
-                failures.push(format!("median not strictly better: {}", describe()));
+                failures.push(format!("median not strictly better: {}", describe(row)));
             }
             if row.ours.p90 > TIE_P90 * p.p90 {
-                failures.push(format!("p90 beyond {TIE_P90}x: {}", describe()));
+                failures.push(format!("p90 beyond {TIE_P90}x: {}", describe(row)));
             }
         }
     }
     assert!(failures.is_empty(), "accuracy against the published table:\n  {}", failures.join("\n  "));
 }
 
-/// Per-light Fresnel must beat the split on our table by a margin, overall median and p90.
-/// Measured (seed 1, 2^20 samples, `examples/accuracy_cached.rs`): median 5.06% -> 3.70%
+/// Per-light Fresnel must beat the table's split on our table by a margin, overall median and
+/// p90. Measured (seed 1, 2^20 samples, `examples/accuracy_cached.rs`): median 5.06% -> 3.70%
 /// (0.73x), p90 59.6% -> 52.0% (0.87x); seed 2: 5.29% -> 3.89% (0.74x), 61.3% -> 56.6% (0.92x);
 /// default suite: 4.27% -> 3.02% (0.71x), 62.2% -> 54.0% (0.87x).
 const PER_LIGHT_MEDIAN_GAIN: f64 = 0.8;
 const PER_LIGHT_P90_GAIN: f64 = 0.95;
+/// The lobe per light as well must beat per-light Fresnel alone by this, median and p90.
+/// Measured: seed 1 3.70% -> 1.11% (0.30x), 52.0% -> 14.3% (0.27x); seed 2 3.89% -> 1.28%
+/// (0.33x), 56.6% -> 12.4% (0.22x).
+const LOBE_GAIN: f64 = 0.5;
+/// Thorough set, everything per light: overall at most this times the published table's, no
+/// bucket above it.
+const MODE_RATIO: f64 = 0.7;
 
-fn check_per_light_beats_split(split: &AccuracyReport, per_light: &AccuracyReport) {
-    let (s, p) = (&split.overall().ours, &per_light.overall().ours);
+/// `better` must beat `worse` on our table by `median_gain` and `p90_gain` overall.
+fn check_gain(worse: &AccuracyReport, better: &AccuracyReport, median_gain: f64, p90_gain: f64) {
+    let (w, b) = (&worse.overall().ours, &better.overall().ours);
     println!(
-        "per-light Fresnel, our table: median {:.3}% (split {:.3}%), p90 {:.3}% (split {:.3}%)",
-        100.0 * p.median,
-        100.0 * s.median,
-        100.0 * p.p90,
-        100.0 * s.p90
+        "our table, {} vs {}: median {:.3}% vs {:.3}%, p90 {:.3}% vs {:.3}%",
+        better.mode,
+        worse.mode,
+        100.0 * b.median,
+        100.0 * w.median,
+        100.0 * b.p90,
+        100.0 * w.p90
     );
     assert!(
-        p.median < PER_LIGHT_MEDIAN_GAIN * s.median && p.p90 < PER_LIGHT_P90_GAIN * s.p90,
-        "per-light Fresnel does not improve on the split by {PER_LIGHT_MEDIAN_GAIN}x median, {PER_LIGHT_P90_GAIN}x p90"
+        b.median < median_gain * w.median && b.p90 < p90_gain * w.p90,
+        "{} does not improve on {} by {median_gain}x median, {p90_gain}x p90",
+        better.mode,
+        worse.mode
     );
+}
+
+/// A row's median and p90 beside the published table's.
+fn describe(row: &BucketRow) -> String {
+    let p = row.published.expect("a published table was given");
+    format!(
+        "{}: median {:.3}% vs published {:.3}%, p90 {:.3}% vs {:.3}%",
+        row.name,
+        100.0 * row.ours.median,
+        100.0 * p.median,
+        100.0 * row.ours.p90,
+        100.0 * p.p90
+    )
+}
+
+/// Overall median and p90 at most `MODE_RATIO` the published table's, every bucket at most 1x.
+fn check_issue_bar(report: &AccuracyReport) {
+    let above = |row: &BucketRow, ratio: f64| {
+        let p = row.published.expect("a published table was given");
+        row.ours.median > ratio * p.median || row.ours.p90 > ratio * p.p90
+    };
+    let mut failures = Vec::new();
+    if above(report.overall(), MODE_RATIO) {
+        failures.push(format!("overall above {MODE_RATIO}x: {}", describe(report.overall())));
+    }
+    failures.extend(report.rows.iter().filter(|r| above(r, 1.0)).map(|r| format!("worse: {}", describe(r))));
+    assert!(failures.is_empty(), "{} against the published table:\n  {}", report.mode, failures.join("\n  "));
 }
 
 #[test]
@@ -167,13 +199,15 @@ fn shipped_table_is_more_accurate_overall_than_the_published_one() {
     let published = published();
     let configs = generate_configs(CONFIGS, SEED);
     let references = reference_outcomes(&configs, SAMPLES, SEED);
-    let report =
-        |fresnel| score_with(LtcTable::ggx(), published.as_ref(), &configs, &references, SAMPLES, SEED, fresnel);
-    let (split, per_light) = (report(Fresnel::Split), report(Fresnel::PerLight));
-    check(&split, Claims::Overall);
-    // With per-light Fresnel both tables shade better; ours must still beat the published one.
+    let report = |mode| score_with(LtcTable::ggx(), published.as_ref(), &configs, &references, SAMPLES, SEED, mode);
+    let [table, fresnel, per_light] =
+        [SpecularMode::TABLE, SpecularMode::PER_LIGHT_FRESNEL, SpecularMode::PER_LIGHT].map(report);
+    check(&table, Claims::Overall);
+    // Shaded per light both tables do better; ours must still beat the published one.
+    check(&fresnel, Claims::Overall);
     check(&per_light, Claims::Overall);
-    check_per_light_beats_split(&split, &per_light);
+    check_gain(&table, &fresnel, PER_LIGHT_MEDIAN_GAIN, PER_LIGHT_P90_GAIN);
+    check_gain(&fresnel, &per_light, LOBE_GAIN, LOBE_GAIN);
 }
 
 #[test]
@@ -182,16 +216,13 @@ fn thorough_shipped_table_accuracy_by_bucket() {
     let Some(published) = published() else { return };
     let configs = generate_configs(THOROUGH_CONFIGS, SEED);
     let split = run_accuracy(LtcTable::ggx(), Some(&published), &configs, THOROUGH_SAMPLES, SEED);
-    let per_light = score_with(
-        LtcTable::ggx(),
-        Some(&published),
-        &configs,
-        &split.outcomes,
-        THOROUGH_SAMPLES,
-        SEED,
-        Fresnel::PerLight,
-    );
+    let scored =
+        |mode| score_with(LtcTable::ggx(), Some(&published), &configs, &split.outcomes, THOROUGH_SAMPLES, SEED, mode);
+    let (fresnel, per_light) = (scored(SpecularMode::PER_LIGHT_FRESNEL), scored(SpecularMode::PER_LIGHT));
     check(&split, Claims::Buckets);
-    check(&per_light, Claims::Overall);
-    check_per_light_beats_split(&split, &per_light);
+    check(&fresnel, Claims::Overall);
+    check(&per_light, Claims::Buckets);
+    check_gain(&split, &fresnel, PER_LIGHT_MEDIAN_GAIN, PER_LIGHT_P90_GAIN);
+    check_gain(&fresnel, &per_light, LOBE_GAIN, LOBE_GAIN);
+    check_issue_bar(&per_light);
 }

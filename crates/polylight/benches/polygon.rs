@@ -1,7 +1,8 @@
 //! Polygon integrations per second: the diffuse form factor and the LTC specular integral for
 //! an unclipped quad, a quad straddling the horizon and an unclipped 8-gon, plus the edge
 //! integral (exact vs fast) per edge; the specular integral also with the sphere approximation
-//! in place of horizon clipping.
+//! in place of horizon clipping, and the whole specular (lookup and integral) in each
+//! [`SpecularMode`]: the table's, per-light Fresnel, Fresnel and lobe per light.
 //!
 //! Each iteration integrates a batch of [`BATCH`] shading points, each with its own jittered
 //! light and (for the specular lobe) its own view and roughness, so nothing is constant-folded.
@@ -9,7 +10,7 @@
 use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main, measurement::WallTime};
 use glam::DVec3;
 use polylight::polygon::{self, Contour, clip_to_upper_hemisphere, edge_integral_exact, edge_integral_fast};
-use polylight::{Horizon, LtcTable, Polygon, Sides, SpecularLobe};
+use polylight::{Horizon, LtcTable, Polygon, Sides, SpecularLobe, SpecularMode, specular_with};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use std::hint::black_box;
@@ -171,6 +172,36 @@ fn bench_shade(c: &mut Criterion) {
     group.finish();
 }
 
+fn bench_specular_mode(c: &mut Criterion) {
+    let table = LtcTable::ggx();
+    let mut group = c.benchmark_group("polygon/specular_mode");
+    configure(&mut group);
+    // Lookup and specular integral per point; the per-light modes add the direction, the
+    // Schlick weight and (for the lobe) a GGX evaluation and an LTC density per light.
+    for (shape, name) in Shape::ALL {
+        let mut rng = Pcg64::seed_from_u64(4);
+        let points: Vec<(f64, DVec3, Polygon)> = (0..BATCH)
+            .map(|_| {
+                let roughness: f64 = rng.random_range(0.1..1.0);
+                (roughness * roughness, random_view(&mut rng), shape.polygon(&mut rng))
+            })
+            .collect();
+        for mode in [SpecularMode::TABLE, SpecularMode::PER_LIGHT_FRESNEL, SpecularMode::PER_LIGHT] {
+            group.bench_function(format!("{name}_{mode}"), |b| {
+                b.iter(|| {
+                    let points = black_box(&points);
+                    let mut sum = 0.0;
+                    for (alpha, view, light) in points {
+                        sum += specular_with(table, *alpha, 0.04, *view, light, Sides::One, mode);
+                    }
+                    black_box(sum)
+                });
+            });
+        }
+    }
+    group.finish();
+}
+
 fn bench_edge(c: &mut Criterion) {
     let mut group = c.benchmark_group("polygon/edge_integral");
     configure(&mut group);
@@ -210,5 +241,5 @@ fn bench_edge(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_diffuse, bench_specular, bench_shade, bench_edge);
+criterion_group!(benches, bench_diffuse, bench_specular, bench_shade, bench_specular_mode, bench_edge);
 criterion_main!(benches);

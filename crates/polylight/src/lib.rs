@@ -12,8 +12,9 @@
 //! - **BRDF**: isotropic GGX with height-correlated Smith masking-shadowing
 //!   `G2 = 1 / (1 + Lambda(V) + Lambda(L))`. The fitted lobe is `f cos = D G2 / (4 V.z)` with
 //!   Fresnel 1; Schlick's Fresnel enters through two table terms:
-//!   `specular = LTC integral * (f0 norm + (1 - f0) fresnel)`. [`Fresnel::PerLight`]
-//!   ([`light_fresnel`]) is an option of the f64 API that takes the weight at each light.
+//!   `specular = LTC integral * (f0 norm + (1 - f0) fresnel)`. [`SpecularMode::PER_LIGHT`]
+//!   ([`per_light`]) is an option of the f64 API that takes the Fresnel weight and the true
+//!   lobe's ratio to the LTC at each light.
 //! - **Lights** emit radiance 1 per unit colour. A one-sided light emits toward its normal,
 //!   the right-hand-rule (Newell) normal of its vertex order: its vertices appear
 //!   counter-clockwise from the lit side. Two-sided lights emit on both sides. Positions are
@@ -33,8 +34,8 @@ pub mod brdf;
 pub mod fit;
 pub mod frame;
 pub mod horizon;
-pub mod light_fresnel;
 pub mod ltc;
+pub mod per_light;
 pub mod polygon;
 pub mod shade;
 pub mod shape;
@@ -42,8 +43,8 @@ pub mod table;
 pub mod texture;
 
 pub use frame::{FrameError, ShadingFrame};
-pub use light_fresnel::{Fresnel, LightFresnel, LightFresnelLobe, specular_light_fresnel, specular_with};
 pub use ltc::Ltc;
+pub use per_light::{Fresnel, LightTerms, LobeShape, PerLightLobe, SpecularMode, specular_with};
 pub use polygon::{Polygon, PolygonError, Sides};
 pub use shade::{Horizon, Shading, SpecularLobe, shade, shade_with};
 pub use shape::{Ellipse, Shape, ShapeError, Sphere, Tube, shade_shape};

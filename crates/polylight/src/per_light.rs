@@ -1,0 +1,248 @@
+//! Per-light corrections of the table's specular: Schlick Fresnel and the lobe's shape taken at
+//! the light instead of averaged over the lobe.
+//!
+//! The table gives every light the lobe's averages. Its Fresnel split (Heitz et al. 2016, sec.
+//! 4: `specular = LTC integral * (f0 norm + (1 - f0) fresnel)`) gives every light the Schlick
+//! weight averaged over the lobe, `fresnel / norm`; and `norm * D_ltc` stands for `f cos`
+//! everywhere, exact in total (the norm is the lobe's albedo) but not direction by direction.
+//! Both are right for a light that covers the lobe and wrong for one that covers a part of it:
+//! at grazing views a light near the mirror direction sees `V.H` near `V.z` and a Schlick weight
+//! several times the average (for `f0 = 0.04` the split under-lights it up to 6x), and a light
+//! off the lobe's peak, in its tail or at the horizon sees the fitted LTC's shape error
+//! directly (measured with the validation crate's configs, where these set most of the large
+//! errors).
+//!
+//! Here both are taken where the light is. The clipped image's vector form factor `F` (whose
+//! `z` is the LTC integral `I`) points at the image's solid-angle centroid in the LTC's space;
+//! `M F` maps that direction `L` back to the surface (the light's own direction in the limit of
+//! a small light, a representative one otherwise). There
+//! - [`Fresnel::PerLight`] takes the Schlick weight `w_light = (1 - V.H)^5`;
+//! - [`LobeShape::PerLight`] takes the ratio `r = f cos(L) / (norm D_ltc(L))` of the true lobe to the
+//!   table's stand-in for it (GGX, the shading API's BRDF), which scales the integral.
+//!
+//! Each is blended toward the table's average by the share `s = min(1, I / h)` of the LTC's
+//! mass above the horizon (`h`) that the light holds: the Fresnel weight as `s w_lobe + (1 - s)
+//! w_light`, the ratio as `t + (1 - t) r` with `t = s^(1/3)`. So a light holding all of the lobe
+//! shades exactly as the table does (whose totals are exact), and a small light gets the true
+//! BRDF at its direction (`s -> 0`, exact in the limit). The blends are heuristics measured
+//! against the Monte Carlo ground truth in `polylight-validation` (`tests/accuracy.rs`). For the
+//! ratio, exponents 0.25 to 1 on `s` were measured on two config sets: a larger exponent trusts
+//! the point ratio over more of the light (lower medians, 0.72% at 1/2 against 1.11% at 1/3 on
+//! the first set) and a smaller one less (p90 about the same, 12-14%); 1/3 kept every bucket of
+//! both sets below the published table's error in the same mode, 0.4 and 1/2 each left one
+//! bucket at 1.03-1.04x.
+//!
+//! Costs over the table's shading: one 3x3 product, a normalisation and the Schlick weight per
+//! light; the ratio adds one GGX evaluation and one LTC density. The integral is the same.
+
+use crate::brdf::Ggx;
+use crate::brdf::fresnel::schlick_weight;
+use crate::ltc::horizon_mass;
+use crate::polygon::{Polygon, Sides, clipped_vector_form_factor};
+use crate::shade::SpecularLobe;
+use crate::table::LtcTable;
+use glam::{DMat3, DVec3};
+
+/// How specular shading weighs Schlick's Fresnel.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Fresnel {
+    /// The table's two terms, `f0 norm + (1 - f0) fresnel`, for every light: what engines that
+    /// read these tables do.
+    #[default]
+    Split,
+    /// The weight at the light's own direction, blended toward the lobe average by the share
+    /// of the lobe the light holds.
+    PerLight,
+}
+
+/// What specular shading takes for the lobe's shape.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LobeShape {
+    /// The table's LTC alone, `norm * D_ltc`: what engines that read these tables do.
+    #[default]
+    Ltc,
+    /// The LTC scaled by the ratio of the true lobe to it at the light's direction, blended
+    /// toward 1 by the share of the lobe the light holds.
+    PerLight,
+}
+
+/// The specular shading mode: Fresnel and lobe, each the table's or per light.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SpecularMode {
+    /// How Schlick's Fresnel is weighed.
+    pub fresnel: Fresnel,
+    /// What stands for the lobe's shape.
+    pub lobe: LobeShape,
+}
+
+impl SpecularMode {
+    /// The table alone (the default): [`crate::shade()`]'s specular, bit for bit.
+    pub const TABLE: Self = Self { fresnel: Fresnel::Split, lobe: LobeShape::Ltc };
+    /// Per-light Fresnel, the table's lobe.
+    pub const PER_LIGHT_FRESNEL: Self = Self { fresnel: Fresnel::PerLight, lobe: LobeShape::Ltc };
+    /// Fresnel and lobe both per light: the most accurate.
+    pub const PER_LIGHT: Self = Self { fresnel: Fresnel::PerLight, lobe: LobeShape::PerLight };
+
+    /// A short name: `table`, `per-light-fresnel`, `per-light` or `per-light-lobe`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match (self.fresnel, self.lobe) {
+            (Fresnel::Split, LobeShape::Ltc) => "table",
+            (Fresnel::PerLight, LobeShape::Ltc) => "per-light-fresnel",
+            (Fresnel::PerLight, LobeShape::PerLight) => "per-light",
+            (Fresnel::Split, LobeShape::PerLight) => "per-light-lobe",
+        }
+    }
+}
+
+impl std::fmt::Display for SpecularMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The GGX lobe of one view and material, ready to shade lights per light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PerLightLobe {
+    /// Local frame to the LTC's space (the table's `M^-1` composed with the view's azimuth).
+    m_inv: DMat3,
+    /// The LTC's space to the local frame (zero for a singular `M^-1`).
+    m: DMat3,
+    /// `|det M^-1|`, the density's scale.
+    det_m_inv: f64,
+    /// The BRDF the ratio compares the LTC with.
+    ggx: Ggx,
+    /// Unit local view.
+    view: DVec3,
+    /// The table's `norm`.
+    norm: f64,
+    /// `fresnel / norm`: the lobe's average Schlick weight (0 where `norm` is not positive).
+    lobe_weight: f64,
+    /// The LTC's mass above the horizon: the integral of a light holding all of the lobe.
+    horizon_mass: f64,
+}
+
+/// One light's LTC integral, Schlick weight and lobe ratio: its specular for any `f0`
+/// ([`LightTerms::specular`]), e.g. one per colour channel from one integral.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LightTerms {
+    /// The LTC integral, clipped to the horizon, in [0, 1].
+    pub integral: f64,
+    /// The table's `norm`.
+    pub norm: f64,
+    /// The Schlick weight `(1 - V.H)^5` given to the light, in [0, 1].
+    pub weight: f64,
+    /// The factor on the integral for the lobe's shape at the light (1 for [`LobeShape::Ltc`]),
+    /// finite and not negative; `integral * ratio <= 1`, so no light reflects more than the
+    /// lobe's albedo `norm`.
+    pub ratio: f64,
+}
+
+impl LightTerms {
+    /// `integral * norm * ratio * (f0 + (1 - f0) weight)`.
+    #[must_use]
+    pub fn specular(&self, f0: f64) -> f64 {
+        self.integral * self.norm * self.ratio * (f0 + (1.0 - f0) * self.weight)
+    }
+}
+
+impl PerLightLobe {
+    /// Looks up the lobe for GGX `alpha` and unit local `view`, as [`SpecularLobe::unit`] does.
+    #[must_use]
+    pub fn new(table: &LtcTable, alpha: f64, view: DVec3) -> Self {
+        let (lobe, entry) = SpecularLobe::unit(table, alpha, view);
+        let norm = f64::from(entry.norm);
+        let lobe_weight = if norm > 0.0 { (f64::from(entry.fresnel) / norm).clamp(0.0, 1.0) } else { 0.0 };
+        // Tables are only checked finite, and bilinear filtering could in principle land on a
+        // singular matrix: then there is no direction to map back, the horizon mass is 0 and
+        // every light gets the table's averages, never NaN.
+        let m_inv = lobe.m_inv;
+        let det_m_inv = m_inv.determinant().abs();
+        let invertible = det_m_inv.is_normal();
+        let m = if invertible { m_inv.inverse() } else { DMat3::ZERO };
+        let horizon_mass = if invertible { horizon_mass(m_inv) } else { 0.0 };
+        Self {
+            m_inv,
+            m,
+            det_m_inv,
+            ggx: Ggx::new(alpha),
+            view: view.normalize_or_zero(),
+            norm,
+            lobe_weight,
+            horizon_mass,
+        }
+    }
+
+    /// The LTC's mass above the horizon ([`horizon_mass`]): the integral of a light that holds
+    /// the whole lobe.
+    #[must_use]
+    pub fn horizon_mass(&self) -> f64 {
+        self.horizon_mass
+    }
+
+    /// The light's terms in `mode` (light clipped to the horizon first, as
+    /// [`SpecularLobe::integrate`] does; the same integral bit for bit).
+    #[must_use]
+    pub fn integrate(&self, polygon: &Polygon, sides: Sides, mode: SpecularMode) -> LightTerms {
+        let table = LightTerms { integral: 0.0, norm: self.norm, weight: self.lobe_weight, ratio: 1.0 };
+        let Some(f) = clipped_vector_form_factor(polygon, sides, self.m_inv, true) else { return table };
+        let integral = f.z.max(0.0);
+        let towards_light = (self.m * f).normalize_or_zero();
+        // The share of the lobe's mass above the horizon that the light holds.
+        let share = if self.horizon_mass > 0.0 { (integral / self.horizon_mass).min(1.0) } else { 1.0 };
+        let weight = match mode.fresnel {
+            Fresnel::Split => self.lobe_weight,
+            Fresnel::PerLight => {
+                let half = (self.view + towards_light).normalize_or_zero();
+                share * self.lobe_weight + (1.0 - share) * schlick_weight(self.view.dot(half))
+            }
+        };
+        let ratio = match mode.lobe {
+            LobeShape::Ltc => 1.0,
+            LobeShape::PerLight => {
+                let stand_in = self.norm * self.ltc_density(towards_light);
+                let ratio = self.ggx.eval_cos(self.view, towards_light) / stand_in;
+                // A direction where the LTC has no density (a light only grazing its support)
+                // has no ratio to take: the table's shape stands.
+                let ratio = if ratio.is_finite() { ratio } else { 1.0 };
+                let t = share.cbrt();
+                // No light reflects more than the whole lobe, `norm` (with F = 1): the point
+                // ratio of a light whose LTC density is far from uniform cannot overshoot that.
+                (t + (1.0 - t) * ratio).min(1.0 / integral)
+            }
+        };
+        LightTerms { integral, weight, ratio, ..table }
+    }
+
+    /// The LTC's density at unit `w` (paper, eq. 1, as [`crate::Ltc::eval`]), 0 for a singular
+    /// matrix. Taken with `|det M^-1|` so that a table whose `M^-1` includes a reflection (its
+    /// image still upward) is read as the shading code reads it.
+    fn ltc_density(&self, w: DVec3) -> f64 {
+        let wo = self.m_inv * w;
+        let len2 = wo.length_squared();
+        if wo.z <= 0.0 || len2 == 0.0 || !self.det_m_inv.is_normal() {
+            return 0.0;
+        }
+        wo.z * std::f64::consts::FRAC_1_PI * self.det_m_inv / (len2 * len2)
+    }
+}
+
+/// Specular of the origin (normal +z) lit by `polygon`, for GGX `alpha`, Schlick `f0` and unit
+/// local `view`, in `mode`; the light clipped to the horizon. [`SpecularMode::TABLE`] is
+/// [`SpecularLobe::integrate`] (as [`crate::shade()`]) bit for bit; the others go through
+/// [`PerLightLobe`].
+#[must_use]
+pub fn specular_with(
+    table: &LtcTable,
+    alpha: f64,
+    f0: f64,
+    view: DVec3,
+    polygon: &Polygon,
+    sides: Sides,
+    mode: SpecularMode,
+) -> f64 {
+    if mode == SpecularMode::TABLE {
+        return SpecularLobe::new(table, alpha, f0, view).integrate(polygon, sides);
+    }
+    PerLightLobe::new(table, alpha, view).integrate(polygon, sides, mode).specular(f0)
+}
