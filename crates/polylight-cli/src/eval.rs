@@ -56,8 +56,8 @@ Unknown or duplicate fields are errors.
 Output: one JSON line per query, in input order:
   {\"id\": ..., \"specular\": S, \"diffuse\": D}
 S is the LTC estimate of the integral over the light of f_GGX cos (Schlick Fresnel from f0, weighed
-as --fresnel says; the lobe as --lobe says), D is (1/pi) times the integral of cos over the light clipped to the hemisphere; the light has radiance
-1. With --reference the answer also holds \"specular_ref\", \"specular_stderr\", \"diffuse_ref\" and
+as --fresnel says; the lobe as --lobe says), D is (1/pi) times the integral of cos over the light
+clipped to the hemisphere; the light has radiance 1. With --reference the answer also holds \"specular_ref\", \"specular_stderr\", \"diffuse_ref\" and
 \"diffuse_stderr\": Monte Carlo ground truth and its standard error (MIS, --samples per
 technique, the seed of line n derived from --seed and n, so the output does not depend on the
 number of threads).
@@ -270,8 +270,12 @@ impl Evaluator<'_> {
             FrameError::Normal(_) => format!("field `normal`: {e}"),
             FrameError::View(_) | FrameError::BelowHorizon { .. } => format!("field `view`: {e}"),
         })?;
-        let per_light_only =
-            |what: &str| format!("--fresnel per-light and --lobe per-light shade polygon lights only, not {what}");
+        let flags = match (self.mode.fresnel, self.mode.lobe) {
+            (Fresnel::PerLight, LobeShape::PerLight) => "--fresnel per-light and --lobe per-light shade",
+            (Fresnel::PerLight, _) => "--fresnel per-light shades",
+            _ => "--lobe per-light shades",
+        };
+        let per_light_only = |what: &str| format!("{flags} polygon lights only, not {what}");
         if let Some(shape) = &query.shape {
             if self.mode != SpecularMode::TABLE {
                 return Err(format!("field `shape`: {}", per_light_only("shapes")));

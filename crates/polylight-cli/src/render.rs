@@ -96,10 +96,6 @@ impl RenderArgs {
 pub fn run(args: &RenderArgs) -> Result<ExitCode> {
     // Refuse a bad extension before spending time on the render.
     ImageFormat::from_path(&args.out)?;
-    let scene = match &args.scene {
-        Some(path) => Scene::load(path)?,
-        None => Scene::default_scene(),
-    };
     let horizon = Horizon::from(args.horizon);
     if args.specular == SpecularArg::PerLight {
         // Refused before the scene is read: neither the GPU nor the f32 kernel shade per light.
@@ -109,6 +105,10 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
         );
         anyhow::ensure!(horizon == Horizon::Clip, "--specular per-light needs --horizon clip (exact clipping)");
     }
+    let scene = match &args.scene {
+        Some(path) => Scene::load(path)?,
+        None => Scene::default_scene(),
+    };
     let gpu = match args.backend {
         _ if args.specular == SpecularArg::PerLight => None,
         Some(Backend::Cpu) => None,

@@ -695,11 +695,11 @@ fn per_light_lobe_is_nearer_the_reference_beside_the_lobe() {
     assert!(per_light_error < 0.25 * ltc_error, "LTC {l} per-light lobe {p}");
 
     let sphere = json!({ "alpha": 0.3, "view": view, "shape": "sphere", "center": [0.0, 0.0, 3.0], "radius": 1.0 });
-    let refused = eval(&["--lobe", "per-light"], jsonl(&[sphere]));
+    let textured = json!({ "alpha": 0.3, "view": view, "polygon": facing_square(), "texture": "any.png" });
+    let refused = eval(&["--lobe", "per-light"], jsonl(&[sphere.clone(), textured]));
     assert_eq!(refused.status, 1);
-    assert!(
-        error(&refused.lines[0]).contains("field `shape`: --fresnel per-light and --lobe per-light"),
-        "{}",
-        refused.lines[0]
-    );
+    assert!(error(&refused.lines[0]).contains("field `shape`: --lobe per-light shades"), "{}", refused.lines[0]);
+    assert!(error(&refused.lines[1]).contains("field `texture`: --lobe per-light shades"), "{}", refused.lines[1]);
+    let both = eval(&["--fresnel", "per-light", "--lobe", "per-light"], jsonl(&[sphere]));
+    assert!(error(&both.lines[0]).contains("--fresnel per-light and --lobe per-light shade"), "{}", both.lines[0]);
 }

@@ -180,11 +180,16 @@ fn specular_option_renders_per_light_on_the_cpu() {
         assert!(stderr(&out).contains("on the CPU (f64, per-light specular)"), "{}", stderr(&out));
         assert_eq!(read_linear_image(&file).unwrap_or_else(|e| panic!("{e}")).rgb, want, "{backend:?}");
     }
-    let table = dir.path("table.exr");
-    let out =
-        render(&["--backend", "cpu", "--width", "64", "--height", "36", "--out", table.to_str().unwrap()], dir.dir());
-    assert!(out.status.success(), "{}", stderr(&out));
-    assert_ne!(read_linear_image(&table).unwrap().rgb, want, "per-light gave the table's image");
+    // The same f64 renderer with the table alone: per light must change the image visibly.
+    let table = render_cpu_scalar_with(&Scene::default_scene(), 64, 36, SpecularMode::TABLE).image;
+    let (mut changed, mut lit) = (0, 0);
+    for (t, p) in table.pixels.iter().zip(&want) {
+        for c in 0..3 {
+            lit += usize::from(t[c] > 1e-3);
+            changed += usize::from(t[c] > 1e-3 && (p[c] / f64::from(t[c]) - 1.0).abs() > 1e-3);
+        }
+    }
+    assert!(changed > lit / 10, "per-light changed {changed} of {lit} lit channels by over 0.1%");
     for (extra, says) in [(["--backend", "gpu"], "--backend gpu"), (["--horizon", "sphere"], "--horizon clip")] {
         let out = render(
             &[&["--width", "8", "--height", "8", "--specular", "per-light"][..], &extra[..]].concat(),

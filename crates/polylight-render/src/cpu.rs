@@ -380,9 +380,9 @@ pub fn shade_point_with(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3, 
 }
 
 /// [`shade_point`] with the specular of the untextured polygon lights in `mode`: for
-/// [`SpecularMode::TABLE`] the same bits; otherwise `polylight::PerLightLobe` per light (the
-/// table looked up once per point), its Schlick weight and lobe ratio applied per colour
-/// channel. Textured quads and shape lights are shaded as [`shade_point`] does.
+/// [`SpecularMode::TABLE`] the same bits; otherwise `polylight::PerLightLobe` per light (set
+/// up once per point, with its own table lookup), its Schlick weight and lobe ratio applied per
+/// colour channel. Textured quads and shape lights are shaded as [`shade_point`] does.
 #[must_use]
 pub fn shade_point_in(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3, mode: SpecularMode) -> DVec3 {
     if mode == SpecularMode::TABLE {

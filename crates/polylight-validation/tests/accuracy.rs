@@ -19,8 +19,9 @@
 //! overall (seed 1 at 2^20 samples: 0.59x median, 0.70x p90; seed 2 0.64x, 0.75x); with the
 //! lobe per light too it must fall again by [`LOBE_GAIN`], and on the thorough set meet the
 //! bar the tables are held to: overall median and p90 at most [`MODE_RATIO`] the published
-//! table's in the same mode, and no bucket's median or p90 above it (seed 1 at 2^20: 0.61x,
-//! 0.65x, worst buckets 0.93x median, 0.83x p90; seed 2 0.64x, 0.56x, 0.92x, 0.95x).
+//! table's in the same mode, and no bucket's median or p90 above the published table's (seed
+//! 1 at 2^21: 0.61x, 0.65x, worst buckets 0.95x median, 0.86x p90; seed 2 at 2^20: 0.64x,
+//! 0.56x, 0.92x, 0.95x).
 //!
 //! The default suite (20 configs per cell) is too small for per-bucket medians to be stable, so
 //! it asserts the overall comparison, the diffuse and noise checks, and prints the report.
@@ -94,11 +95,12 @@ fn check(report: &AccuracyReport, claims: Claims) {
     );
     assert!(report.diffuse.max_abs_error_small <= 1e-5 * DIFFUSE_SMALL, "diffuse: {:?}", report.diffuse);
 
-    // The reference noise must be well below the error of every row a claim is made about:
-    // the buckets for bucket claims, the whole set for the overall one (per light, the default
-    // suite's smallest bucket medians, about 0.07%, come within 3x of its 0.03% noise).
-    let overall_row = std::slice::from_ref(report.overall());
-    let judged_rows = if claims == Claims::Buckets { &report.rows[..] } else { overall_row };
+    // The reference noise must be well below the LTC error, bucket by bucket. Except for the
+    // default suite shaded fully per light, which makes only the overall claim: its smallest
+    // bucket medians (about 0.07%) come within 3x of its 0.03% noise, so there the overall row
+    // is judged (the thorough set, at lower noise, judges every bucket of that mode too).
+    let overall_only = claims == Claims::Overall && report.mode == SpecularMode::PER_LIGHT;
+    let judged_rows = if overall_only { std::slice::from_ref(report.overall()) } else { &report.rows[..] };
     for row in judged_rows {
         let pub_median = row.published.map_or(f64::INFINITY, |p| p.median);
         let judged = row.ours.median.min(pub_median);

@@ -17,8 +17,9 @@
 //! `M F` maps that direction `L` back to the surface (the light's own direction in the limit of
 //! a small light, a representative one otherwise). There
 //! - [`Fresnel::PerLight`] takes the Schlick weight `w_light = (1 - V.H)^5`;
-//! - [`LobeShape::PerLight`] takes the ratio `r = f cos(L) / (norm D_ltc(L))` of the true lobe to the
-//!   table's stand-in for it (GGX, the shading API's BRDF), which scales the integral.
+//! - [`LobeShape::PerLight`] takes the ratio `r = f cos(L) / (norm D_ltc(L))` of the true
+//!   lobe to the table's stand-in for it (GGX, the shading API's BRDF), which scales the
+//!   integral.
 //!
 //! Each is blended toward the table's average by the share `s = min(1, I / h)` of the LTC's
 //! mass above the horizon (`h`) that the light holds: the Fresnel weight as `s w_lobe + (1 - s)
@@ -124,7 +125,7 @@ pub struct PerLightLobe {
 
 /// One light's LTC integral, Schlick weight and lobe ratio: its specular for any `f0`
 /// ([`LightTerms::specular`]), e.g. one per colour channel from one integral.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LightTerms {
     /// The LTC integral, clipped to the horizon, in [0, 1].
     pub integral: f64,
@@ -148,6 +149,8 @@ impl LightTerms {
 
 impl PerLightLobe {
     /// Looks up the lobe for GGX `alpha` and unit local `view`, as [`SpecularLobe::unit`] does.
+    /// A view at the horizon (`z = 0`) gets a lobe ratio of `t` (GGX is 0 there by
+    /// convention); renderers shade such views black before they get here.
     #[must_use]
     pub fn new(table: &LtcTable, alpha: f64, view: DVec3) -> Self {
         let (lobe, entry) = SpecularLobe::unit(table, alpha, view);
@@ -215,8 +218,9 @@ impl PerLightLobe {
     }
 
     /// The LTC's density at unit `w` (paper, eq. 1, as [`crate::Ltc::eval`]), 0 for a singular
-    /// matrix. Taken with `|det M^-1|` so that a table whose `M^-1` includes a reflection (its
-    /// image still upward) is read as the shading code reads it.
+    /// matrix. `|det M^-1|` keeps it non-negative for any table; a matrix with a negative
+    /// determinant flips the image's winding, so its lights integrate to 0 and never get here
+    /// with a ratio that matters.
     fn ltc_density(&self, w: DVec3) -> f64 {
         let wo = self.m_inv * w;
         let len2 = wo.length_squared();

@@ -50,10 +50,14 @@ fn a_light_over_the_whole_hemisphere_shades_as_the_table_does() {
         assert!((share - 1.0).abs() < 1e-3, "alpha {alpha} view {theta}: share {share}");
         assert!((terms.ratio - 1.0).abs() < 1e-3, "alpha {alpha} view {theta}: lobe ratio {}", terms.ratio);
         let split = SpecularLobe::new(table, alpha, 0.04, view(theta)).integrate(&ceiling, Sides::Two);
-        for mode in [SpecularMode::PER_LIGHT_FRESNEL, SpecularMode::PER_LIGHT] {
+        // The lobe ratio's weight is (1 - share^(1/3)), three times the Fresnel's near share 1.
+        for (mode, tolerance) in [(SpecularMode::PER_LIGHT_FRESNEL, 1e-3), (SpecularMode::PER_LIGHT, 2e-3)] {
             let per_light = specular_with(table, alpha, 0.04, view(theta), &ceiling, Sides::Two, mode);
             let rel = (per_light - split).abs() / split;
-            assert!(rel < 2e-3, "alpha {alpha} view {theta} {mode}: {per_light} vs the table's {split} ({rel:.2e})");
+            assert!(
+                rel < tolerance,
+                "alpha {alpha} view {theta} {mode}: {per_light} vs the table's {split} ({rel:.2e})"
+            );
         }
     }
 }
@@ -109,9 +113,11 @@ fn f0_one_is_the_split_bit_for_bit_and_unlit_lights_give_zero() {
         let per_light =
             specular_with(table, alpha, 1.0, view(theta), &light, Sides::One, SpecularMode::PER_LIGHT_FRESNEL);
         assert_eq!(per_light.to_bits(), split.to_bits(), "alpha {alpha} view {theta}");
-        for ((name, unlit), mode) in [("behind", &behind), ("below the horizon", &below)].into_iter().zip(modes) {
-            let s = specular_with(table, alpha, 0.04, view(theta), unlit, Sides::One, mode);
-            assert_eq!(s, 0.0, "{name}: alpha {alpha} view {theta} {mode}");
+        for (name, unlit) in [("behind", &behind), ("below the horizon", &below)] {
+            for mode in modes {
+                let s = specular_with(table, alpha, 0.04, view(theta), unlit, Sides::One, mode);
+                assert_eq!(s, 0.0, "{name}: alpha {alpha} view {theta} {mode}");
+            }
         }
     }
 }
@@ -187,6 +193,23 @@ fn random_lights_stay_finite_and_within_the_lobe_albedo() {
         for mode in modes {
             let s = specular_with(table, alpha, 0.5, v, &light, Sides::One, mode);
             assert!(s.is_finite(), "{mode}: alpha {alpha} view {v}: {s}");
+        }
+    }
+}
+
+#[test]
+fn a_singular_table_falls_back_to_the_table_averages() {
+    // Tables are only checked finite: an all-zero M^-1 is accepted and singular everywhere.
+    // Every mode must stay finite and the per-light ones give the table's shading.
+    let cell = polylight::table::TableEntry { m_inv: [0.0; 4], norm: 0.5, fresnel: 0.1 };
+    let table = LtcTable::new(8, vec![cell; 64], "singular".into()).unwrap();
+    let light = square_facing_origin(DVec3::new(-0.5, 0.1, 0.8), 0.3);
+    for (alpha, theta) in CASES {
+        let base = specular_with(&table, alpha, 0.04, view(theta), &light, Sides::Two, SpecularMode::TABLE);
+        assert!(base.is_finite(), "alpha {alpha} view {theta}: {base}");
+        for mode in [SpecularMode::PER_LIGHT_FRESNEL, SpecularMode::PER_LIGHT] {
+            let s = specular_with(&table, alpha, 0.04, view(theta), &light, Sides::Two, mode);
+            assert!(s.is_finite() && (s - base).abs() <= 1e-12 * base.abs().max(1e-300), "{mode}: {s} vs {base}");
         }
     }
 }
