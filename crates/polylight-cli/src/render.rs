@@ -45,8 +45,8 @@ pub enum SpecularArg {
     /// The table alone (split Fresnel, the LTC's lobe): real time, what engines do.
     #[default]
     Table,
-    /// Schlick weight and lobe at each light (`SpecularMode::PER_LIGHT`): more accurate; the
-    /// CPU's f64 renderer only, exact horizon clipping.
+    /// Schlick weight and lobe at each light (`SpecularMode::PER_LIGHT`): more accurate; on
+    /// the GPU (per_light.wgsl) or the CPU's f64 renderer, exact horizon clipping.
     PerLight,
 }
 
@@ -71,8 +71,8 @@ pub struct RenderArgs {
     /// Horizon treatment of polygon lights (both renderers; shape lights keep their own).
     #[arg(long, value_enum, default_value_t = HorizonArg::Clip)]
     horizon: HorizonArg,
-    /// Specular of polygon lights: `table` (both renderers) or `per-light` (the CPU's f64
-    /// renderer, with --horizon clip).
+    /// Specular of polygon lights: `table` or `per-light` (with --horizon clip; on the CPU
+    /// it takes the f64 renderer, not the real-time kernel).
     #[arg(long, value_enum, default_value_t = SpecularArg::Table)]
     specular: SpecularArg,
 }
@@ -97,20 +97,20 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
     // Refuse a bad extension before spending time on the render.
     ImageFormat::from_path(&args.out)?;
     let horizon = Horizon::from(args.horizon);
-    if args.specular == SpecularArg::PerLight {
-        // Refused before the scene is read: neither the GPU nor the f32 kernel shade per light.
-        anyhow::ensure!(
-            args.backend != Some(Backend::Gpu),
-            "--specular per-light renders on the CPU only (its f64 renderer), not with --backend gpu"
-        );
-        anyhow::ensure!(horizon == Horizon::Clip, "--specular per-light needs --horizon clip (exact clipping)");
-    }
+    let specular = match args.specular {
+        SpecularArg::Table => SpecularMode::TABLE,
+        SpecularArg::PerLight => SpecularMode::PER_LIGHT,
+    };
+    // Refused before the scene is read: the sphere approximation has no per-light form.
+    anyhow::ensure!(
+        specular == SpecularMode::TABLE || horizon == Horizon::Clip,
+        "--specular per-light needs --horizon clip (exact clipping)"
+    );
     let scene = match &args.scene {
         Some(path) => Scene::load(path)?,
         None => Scene::default_scene(),
     };
     let gpu = match args.backend {
-        _ if args.specular == SpecularArg::PerLight => None,
         Some(Backend::Cpu) => None,
         Some(Backend::Gpu) => Some(GpuRenderer::new().context("--backend gpu")?),
         None => match GpuRenderer::new() {
@@ -126,7 +126,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
         },
     };
     let start = Instant::now();
-    let gpu = gpu.map(|g| g.with_horizon(horizon));
+    let gpu = gpu.map(|g| g.with_horizon(horizon).with_specular(specular));
     let (image, non_finite_pixels, device) = match &gpu {
         Some(gpu) => {
             eprintln!("polylight: rendering on the GPU ({}, {:?})", gpu.adapter_name(), gpu.backend());
@@ -135,8 +135,8 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
                 .with_context(|| format!("rendering {} on the GPU", scene_name(args)))?;
             (render.image, render.non_finite_pixels, "the GPU")
         }
-        None if args.specular == SpecularArg::PerLight => {
-            let render = render_cpu_scalar_with(&scene, args.width, args.height, SpecularMode::PER_LIGHT);
+        None if specular != SpecularMode::TABLE => {
+            let render = render_cpu_scalar_with(&scene, args.width, args.height, specular);
             (render.image, render.non_finite_pixels, "the CPU (f64, per-light specular)")
         }
         None => {

@@ -126,29 +126,32 @@ fn horizon_option_picks_the_treatment_on_the_cpu() {
     assert!(!out.status.success() && stderr(&out).contains("--horizon"), "{}", stderr(&out));
 }
 
-/// `--horizon sphere` on the GPU: the WGSL sphere mode, which differs from the exact image and
-/// stays within 1% (mean relative, over pixels brighter than 1e-3) of the CPU's sphere mode
-/// (`polylight-gpu`'s parity tests bound it per pixel). Skipped without an adapter, as above.
-#[test]
-fn horizon_option_reaches_the_gpu() {
+/// The 64x36 default-scene images of `polylight render --backend B --OPTION V` for each
+/// `(B, V)`, or `None` (with a message naming `test`) where the GPU backend finds no adapter
+/// and `POLYLIGHT_REQUIRE_GPU` is not 1.
+fn backend_images(test: &str, option: &str, cases: &[(&str, &str)]) -> Option<Vec<Vec<[f64; 3]>>> {
     use polylight_render::image_in::read_linear_image;
-    let dir = TempDir::new("horizon_gpu");
+    let dir = TempDir::new(test);
     let mut images = Vec::new();
-    for (backend, arg) in [("gpu", "clip"), ("gpu", "sphere"), ("cpu", "sphere")] {
-        let file = dir.path(&format!("{backend}_{arg}.exr"));
-        let args = ["--backend", backend, "--width", "64", "--height", "36", "--horizon", arg];
+    for (backend, value) in cases {
+        let file = dir.path(&format!("{backend}_{value}.exr"));
+        let args = ["--backend", backend, "--width", "64", "--height", "36", option, value];
         let out = render(&[&args[..], &["--out", file.to_str().unwrap()]].concat(), dir.dir());
-        if !out.status.success() && backend == "gpu" {
+        if !out.status.success() && *backend == "gpu" {
             assert!(std::env::var("POLYLIGHT_REQUIRE_GPU").as_deref() != Ok("1"), "{}", stderr(&out));
-            eprintln!("horizon_option_reaches_the_gpu: skipped, no GPU adapter");
-            return;
+            eprintln!("{test}: skipped, no GPU adapter");
+            return None;
         }
-        assert!(out.status.success(), "{backend} {arg}: {}", stderr(&out));
+        assert!(out.status.success(), "{backend} {option} {value}: {}", stderr(&out));
         images.push(read_linear_image(&file).unwrap_or_else(|e| panic!("{e}")).rgb);
     }
-    assert_ne!(images[0], images[1], "the GPU gave the exact image for --horizon sphere");
+    Some(images)
+}
+
+/// The mean of `|a - b| / b` over channels where `b > 1e-3`, and their count.
+fn mean_relative_difference(a: &[[f64; 3]], b: &[[f64; 3]]) -> (f64, usize) {
     let (mut sum, mut count) = (0.0, 0);
-    for (g, c) in images[1].iter().zip(&images[2]) {
+    for (g, c) in a.iter().zip(b) {
         for k in 0..3 {
             if c[k] > 1e-3 {
                 sum += (g[k] - c[k]).abs() / c[k];
@@ -156,13 +159,24 @@ fn horizon_option_reaches_the_gpu() {
             }
         }
     }
-    let mean = sum / f64::from(count.max(1));
+    (sum / count.max(1) as f64, count)
+}
+
+/// `--horizon sphere` on the GPU: the WGSL sphere mode, which differs from the exact image and
+/// stays within 1% (mean relative, over pixels brighter than 1e-3) of the CPU's sphere mode
+/// (`polylight-gpu`'s parity tests bound it per pixel). Skipped without an adapter, as above.
+#[test]
+fn horizon_option_reaches_the_gpu() {
+    let cases = [("gpu", "clip"), ("gpu", "sphere"), ("cpu", "sphere")];
+    let Some(images) = backend_images("horizon_option_reaches_the_gpu", "--horizon", &cases) else { return };
+    assert_ne!(images[0], images[1], "the GPU gave the exact image for --horizon sphere");
+    let (mean, count) = mean_relative_difference(&images[1], &images[2]);
     assert!(count > 1000 && mean < 0.01, "GPU vs CPU sphere mode: mean relative difference {mean:.2e} over {count}");
 }
 
-/// `--specular per-light` renders with the CPU's f64 renderer in `SpecularMode::PER_LIGHT`
-/// (bit for bit through the f32 EXR) with or without `--backend cpu`, and differs from the
-/// table's image; the GPU and the sphere approximation are refused by name.
+/// `--specular per-light --backend cpu` renders with the CPU's f64 renderer in
+/// `SpecularMode::PER_LIGHT` (bit for bit through the f32 EXR) and differs from the table's
+/// image; the sphere approximation is refused by name.
 #[test]
 fn specular_option_renders_per_light_on_the_cpu() {
     use polylight::SpecularMode;
@@ -172,14 +186,12 @@ fn specular_option_renders_per_light_on_the_cpu() {
     let dir = TempDir::new("specular");
     let want = render_cpu_scalar_with(&Scene::default_scene(), 64, 36, SpecularMode::PER_LIGHT).image;
     let want: Vec<[f64; 3]> = want.pixels.iter().map(|p| p.map(f64::from)).collect();
-    for backend in [&["--backend", "cpu"][..], &[]] {
-        let file = dir.path("per_light.exr");
-        let args = ["--width", "64", "--height", "36", "--specular", "per-light", "--out", file.to_str().unwrap()];
-        let out = render(&[backend, &args[..]].concat(), dir.dir());
-        assert!(out.status.success(), "{backend:?}: {}", stderr(&out));
-        assert!(stderr(&out).contains("on the CPU (f64, per-light specular)"), "{}", stderr(&out));
-        assert_eq!(read_linear_image(&file).unwrap_or_else(|e| panic!("{e}")).rgb, want, "{backend:?}");
-    }
+    let file = dir.path("per_light.exr");
+    let args = ["--backend", "cpu", "--width", "64", "--height", "36", "--specular", "per-light", "--out"];
+    let out = render(&[&args[..], &[file.to_str().unwrap()]].concat(), dir.dir());
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stderr(&out).contains("on the CPU (f64, per-light specular)"), "{}", stderr(&out));
+    assert_eq!(read_linear_image(&file).unwrap_or_else(|e| panic!("{e}")).rgb, want);
     // The same f64 renderer with the table alone: per light must change the image visibly.
     let table = render_cpu_scalar_with(&Scene::default_scene(), 64, 36, SpecularMode::TABLE).image;
     let (mut changed, mut lit) = (0, 0);
@@ -190,11 +202,19 @@ fn specular_option_renders_per_light_on_the_cpu() {
         }
     }
     assert!(changed > lit / 10, "per-light changed {changed} of {lit} lit channels by over 0.1%");
-    for (extra, says) in [(["--backend", "gpu"], "--backend gpu"), (["--horizon", "sphere"], "--horizon clip")] {
-        let out = render(
-            &[&["--width", "8", "--height", "8", "--specular", "per-light"][..], &extra[..]].concat(),
-            dir.dir(),
-        );
-        assert!(!out.status.success() && stderr(&out).contains(says), "{extra:?}: {}", stderr(&out));
-    }
+    let out = render(&["--width", "8", "--height", "8", "--specular", "per-light", "--horizon", "sphere"], dir.dir());
+    assert!(!out.status.success() && stderr(&out).contains("--horizon clip"), "{}", stderr(&out));
+}
+
+/// `--specular per-light` on the GPU (per_light.wgsl): differs from the GPU's table image and
+/// stays within 0.1% (mean relative, over pixels brighter than 1e-3) of the CPU's f64
+/// per-light image (`polylight-gpu`'s parity tests bound it per pixel; median 2.5e-7 there).
+/// Skipped without an adapter, as above.
+#[test]
+fn specular_option_reaches_the_gpu() {
+    let cases = [("gpu", "table"), ("gpu", "per-light"), ("cpu", "per-light")];
+    let Some(images) = backend_images("specular_option_reaches_the_gpu", "--specular", &cases) else { return };
+    assert_ne!(images[0], images[1], "the GPU gave the table's image for --specular per-light");
+    let (mean, count) = mean_relative_difference(&images[1], &images[2]);
+    assert!(count > 1000 && mean < 1e-3, "GPU vs CPU per-light: mean relative difference {mean:.2e} over {count}");
 }

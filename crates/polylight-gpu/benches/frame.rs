@@ -1,10 +1,13 @@
 //! GPU frame time at 1920x1080: a floor under 1, 4, 16 and 64 quad lights and one 8-gon,
 //! timing submit + `device.poll(Wait)` (both passes, no readback), plus one case with the
-//! readback of the Rgba32Float image. Prints a skip message without a GPU adapter.
+//! readback of the Rgba32Float image; and `gpu_frame_1080p_specular`: 1 and 4 quads with the
+//! table's specular and per light (`GpuFrame::set_specular`), for the ratio of the two in one
+//! run. Prints a skip message without a GPU adapter.
 //!
 //! `XDG_RUNTIME_DIR=$(mktemp -d) cargo bench -p polylight-gpu --bench frame`
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use polylight::SpecularMode;
 use polylight_gpu::{GpuError, GpuRenderer};
 use polylight_render::Scene;
 use std::fmt::Write;
@@ -59,13 +62,24 @@ fn frame(c: &mut Criterion) {
         let name = if sides == 4 { format!("{count}_quads") } else { format!("{count}_{sides}gon") };
         group.bench_function(name, |b| b.iter(|| frame.draw().expect("draw")));
     }
-    let scene = scene(1, 4);
-    let frame = gpu.prepare(&scene, WIDTH, HEIGHT).expect("prepare");
+    let frame = gpu.prepare(&scene(1, 4), WIDTH, HEIGHT).expect("prepare");
     group.bench_function("1_quads_with_readback", |b| b.iter(|| frame.draw_and_read_back().expect("draw")));
     // Where the time goes: the visibility pass alone is the 0-light frame.
     let empty = scene_without_lights();
     let frame = gpu.prepare(&empty, WIDTH, HEIGHT).expect("prepare");
     group.bench_function("0_lights", |b| b.iter(|| frame.draw().expect("draw")));
+    group.finish();
+    // The per-light specular's cost against the table's, the same frames alternated.
+    let mut group = c.benchmark_group("gpu_frame_1080p_specular");
+    group.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(4));
+    for count in [1, 4] {
+        let mut frame = gpu.prepare(&scene(count, 4), WIDTH, HEIGHT).expect("prepare");
+        for mode in [SpecularMode::TABLE, SpecularMode::PER_LIGHT] {
+            frame.set_specular(mode);
+            frame.draw().expect("draw (compiles the variant outside the timing)");
+            group.bench_function(format!("{count}_quads_{mode}"), |b| b.iter(|| frame.draw().expect("draw")));
+        }
+    }
     group.finish();
 }
 

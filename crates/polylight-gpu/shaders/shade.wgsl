@@ -89,20 +89,43 @@ fn theta_over_sin_fast(x: f32, sin2: f32) -> f32 {
     return 0.5 * inverseSqrt(max(sin2, 1e-7)) - v;
 }
 
-// Edge a -> a + e, from the edge vector e: (a x (a + e)).z = (a x e).z, computed from an e that
-// is accurate on its own (a difference of small offsets from a common base point), not from
-// two nearly equal points. For a light of size s at distance d the edge terms are O(s/d) but
-// their sum is O((s/d)^2): the rounding of the base (2^-24 d) is a translation of the whole
-// contour, whose first-order part cancels, so the error stays relative to the sum.
-fn edge_z_from(a: vec3<f32>, e: vec3<f32>) -> f32 {
+// Edge a -> a + e's share of the vector form factor, (a x b) / |a x b| theta / (2 pi) (Heitz
+// et al. 2016, eq. 11 before taking z), from the edge vector e: a x (a + e) = a x e, computed
+// from an e that is accurate on its own (a difference of small offsets from a common base
+// point), not from two nearly equal points. For a light of size s at distance d the edge terms
+// are O(s/d) but their sum is O((s/d)^2): the rounding of the base (2^-24 d) is a translation
+// of the whole contour, whose first-order part cancels, so the error stays relative to the sum.
+fn edge_vector_fast_from(a: vec3<f32>, e: vec3<f32>) -> vec3<f32> {
     let b = a + e;
     // A point at the origin contributes nothing (normalize_or_zero in the f64 code).
     if !(dot(a, a) > 0.0 && dot(b, b) > 0.0) {
-        return 0.0;
+        return vec3<f32>(0.0);
     }
     let l = inverseSqrt(dot(a, a)) * inverseSqrt(dot(b, b));
     let c = cross(a, e) * l;
-    return c.z * theta_over_sin_fast(dot(a, b) * l, dot(c, c));
+    return c * theta_over_sin_fast(dot(a, b) * l, dot(c, c));
+}
+
+// The edge's term of the integral: edge_vector_fast_from's z, the same operations (the driver
+// drops the unused x and y after inlining).
+fn edge_z_from(a: vec3<f32>, e: vec3<f32>) -> f32 {
+    return edge_vector_fast_from(a, e).z;
+}
+
+// A polygon light's integrals at a point: the diffuse form factor and the LTC specular as a
+// vector form factor of the clipped image, both oriented toward the emitting side and 0 where
+// the light gives nothing. The specular's z is the LTC integral (not negative); its direction
+// is what per-light shading (per_light.wgsl) maps back to the light's direction.
+struct PolygonIntegrals {
+    diffuse: f32,
+    specular: vec3<f32>,
+}
+
+// The contour sums oriented (`orientation`: +1 or -1) and clamped, or zeros where `lit` is
+// false.
+fn polygon_integrals(lit: bool, orientation: f32, diffuse: f32, specular: vec3<f32>) -> PolygonIntegrals {
+    let s = select(vec3<f32>(0.0), orientation * specular, lit);
+    return PolygonIntegrals(select(0.0, max(orientation * diffuse, 0.0), lit), vec3<f32>(s.xy, max(s.z, 0.0)));
 }
 
 // Points of a contour are `base + r`: one base per stage (the light's centroid in the local
@@ -132,8 +155,9 @@ fn crossing(base: vec3<f32>, a: vec3<f32>, b: vec3<f32>) -> vec3<f32> {
     return p;
 }
 
-// (diffuse, specular) contour sums of a light that neither clip cuts, signed as wound: the same
-// edges as the clipping path below, from the same base + offset form, without its selects.
+// The contour sums of a light that neither clip cuts, signed as wound (diffuse; specular as a
+// vector): the same edges as the clipping path below, from the same base + offset form,
+// without its selects.
 fn unclipped_integrals(
     i: u32,
     count: u32,
@@ -143,28 +167,26 @@ fn unclipped_integrals(
     t2: vec3<f32>,
     n: vec3<f32>,
     m_inv: vec4<f32>,
-) -> vec2<f32> {
+) -> PolygonIntegrals {
     let local = mat3x3<f32>(t1.x, t2.x, n.x, t1.y, t2.y, n.y, t1.z, t2.z, n.z) * inv;
     let specular_base = apply_m_inv(m_inv, base);
-    var sum = vec2<f32>(0.0);
+    var sum = PolygonIntegrals(0.0, vec3<f32>(0.0));
     var o = local * lights[i].offsets[0].xyz;
     for (var k = 0u; k < count; k++) {
         let next = local * lights[i].offsets[(k + 1u) % count].xyz;
         let e = next - o;
-        sum += vec2<f32>(
-            edge_z_from(base + o, e),
-            edge_z_from(specular_base + apply_m_inv(m_inv, o), apply_m_inv(m_inv, e)),
-        );
+        sum.diffuse += edge_z_from(base + o, e);
+        sum.specular += edge_vector_fast_from(specular_base + apply_m_inv(m_inv, o), apply_m_inv(m_inv, e));
         o = next;
     }
     return sum;
 }
 
-// (diffuse form factor, LTC specular integral) of light `i` at `p` in the frame (t1, t2, n):
+// The diffuse form factor and LTC specular (PolygonIntegrals) of light `i` at `p` in the frame (t1, t2, n):
 // polylight::polygon::form_factor and transformed_form_factor(.., clip_horizon_first = true)
 // (Heitz et al. 2016, eq. 11, on the contour clipped to the horizon, then through M^-1 and
 // clipped again). No early return: one exit, so the light loop has no divergent exit.
-fn integrate_light(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<f32>, m_inv: vec4<f32>) -> vec2<f32> {
+fn integrate_light(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<f32>, m_inv: vec4<f32>) -> PolygonIntegrals {
     let count = min(lights[i].vertex_count, 16u);
     let two_sided = lights[i].two_sided != 0u;
     let centroid = lights[i].centroid;
@@ -190,14 +212,14 @@ fn integrate_light(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<f
     }
     // Entirely below the horizon: exactly 0 (shade_point).
     lit = lit && above && largest > 0.0;
-    var result = vec2<f32>(0.0);
+    var result = PolygonIntegrals(0.0, vec3<f32>(0.0));
     // Seen from the origin, a light lit from its front is counter-clockwise: flip it.
     let orientation = select(1.0, -1.0, side > 0.0);
     let inv = 1.0 / largest;
     if lit && lowest >= 0.0 {
         // Neither clip cuts anything (the usual case): both contours are the polygon itself.
         let sums = unclipped_integrals(i, count, c_local * inv, inv, t1, t2, n, m_inv);
-        result = max(orientation * sums, vec2<f32>(0.0));
+        result = polygon_integrals(true, orientation, sums.diffuse, sums.specular);
     } else if lit {
         let local = mat3x3<f32>(t1.x, t2.x, n.x, t1.y, t2.y, n.y, t1.z, t2.z, n.z) * inv;
         let base = c_local * inv;
@@ -208,7 +230,8 @@ fn integrate_light(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<f
         var o_found = false;
         var o2 = vec3<f32>(0.0);
         var o2_found = false;
-        var sums = vec2<f32>(0.0);
+        var diffuse_sum = 0.0;
+        var specular_sum = vec3<f32>(0.0);
         // Piece 2k: edge k cut to the horizon; piece 2k + 1: its star term, if it crosses.
         for (var j = 0u; j < 2u * count; j++) {
             let k = j >> 1u;
@@ -246,15 +269,13 @@ fn integrate_light(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<f
             let w0 = select(y, o2, s1_in);
             let w1 = select(o2, y, s1_in);
             let diffuse = edge_z_from(base + r0, r1 - r0);
-            let cut = edge_z_from(specular_base + u0, u1 - u0);
-            let closing = edge_z_from(specular_base + w0, w1 - w0);
-            sums += vec2<f32>(
-                select(0.0, diffuse, on),
-                select(0.0, cut, on && (s0_in || s1_in)) + select(0.0, closing, s_crosses),
-            );
+            let cut = edge_vector_fast_from(specular_base + u0, u1 - u0);
+            let closing = edge_vector_fast_from(specular_base + w0, w1 - w0);
+            diffuse_sum += select(0.0, diffuse, on);
+            specular_sum += select(vec3<f32>(0.0), cut, on && (s0_in || s1_in)) + select(vec3<f32>(0.0), closing, s_crosses);
         }
         // Fewer than 3 horizon points: no area, 0 (transformed_form_factor).
-        result = select(vec2<f32>(0.0), max(orientation * sums, vec2<f32>(0.0)), points >= 3u);
+        result = polygon_integrals(points >= 3u, orientation, diffuse_sum, specular_sum);
     }
     return result;
 }
@@ -267,10 +288,10 @@ fn integrate_light(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<f
 // piece) and records its own exit x2 and entry y2, closed by [x2 -> y2]. The same
 // Sutherland-Hodgman contours as integrate_light, without star terms.
 
-// Stage 2 so far: the specular sum and the exit and entry of z >= 0 (offsets from
+// Stage 2 so far: the specular sum (a vector form factor) and the exit and entry of z >= 0 (offsets from
 // specular_base) with whether each was found.
 struct Stage2 {
-    sum: f32,
+    sum: vec3<f32>,
     exit: vec3<f32>,
     entry: vec3<f32>,
     found_exit: bool,
@@ -287,7 +308,7 @@ fn stage2_piece(s: Stage2, on: bool, specular_base: vec3<f32>, m_inv: vec4<f32>,
     let y = crossing(specular_base, s0, s1);
     let u0 = select(y, s0, s0_in);
     let u1 = select(y, s1, s1_in);
-    out.sum += select(0.0, edge_z_from(specular_base + u0, u1 - u0), on && (s0_in || s1_in));
+    out.sum += select(vec3<f32>(0.0), edge_vector_fast_from(specular_base + u0, u1 - u0), on && (s0_in || s1_in));
     let exits = on && s0_in && !s1_in;
     let enters = on && !s0_in && s1_in;
     out.exit = select(out.exit, y, exits);
@@ -333,7 +354,7 @@ fn light_setup(two_sided: bool, centroid: vec3<f32>, normal: vec3<f32>, first_of
 
 // integrate_light for a convex light (same conventions and zeros), with the polygon scaled by
 // its centroid distance plus radius instead of a loop over its vertices (light_setup).
-fn integrate_convex(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<f32>, m_inv: vec4<f32>) -> vec2<f32> {
+fn integrate_convex(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<f32>, m_inv: vec4<f32>) -> PolygonIntegrals {
     let count = min(lights[i].vertex_count, 16u);
     let setup = light_setup(lights[i].two_sided != 0u, lights[i].centroid, lights[i].normal, lights[i].offsets[0].xyz, lights[i].radius, p, t1, t2, n, m_inv);
     let lit = setup.lit;
@@ -348,7 +369,7 @@ fn integrate_convex(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<
     var y1 = vec3<f32>(0.0);
     var found_x1 = false;
     var found_y1 = false;
-    var stage2 = Stage2(0.0, vec3<f32>(0.0), vec3<f32>(0.0), false, false);
+    var stage2 = Stage2(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, false);
     var a = local * lights[i].offsets[0].xyz;
     // Do-while: a light has at least 3 vertices.
     var k = 0u;
@@ -380,13 +401,12 @@ fn integrate_convex(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<
     let x2 = stage2.exit;
     let y2 = stage2.entry;
     let specular = stage2.sum
-        + select(0.0, edge_z_from(specular_base + x2, y2 - x2), stage2.found_exit && stage2.found_entry);
+        + select(vec3<f32>(0.0), edge_vector_fast_from(specular_base + x2, y2 - x2), stage2.found_exit && stage2.found_entry);
     // Seen from the origin, a light lit from its front is counter-clockwise: flip it. Fewer
     // than 3 horizon points: no area, 0 (transformed_form_factor); lights entirely below the
     // horizon have none.
     let orientation = select(1.0, -1.0, side > 0.0);
-    let result = max(orientation * vec2<f32>(diffuse, specular), vec2<f32>(0.0));
-    return select(vec2<f32>(0.0), result, lit && points >= 3u && largest > 0.0);
+    return polygon_integrals(lit && points >= 3u && largest > 0.0, orientation, diffuse, specular);
 }
 
 // glam's DVec3::any_orthonormal_vector (Duff et al., "Building an Orthonormal Basis,
@@ -427,6 +447,9 @@ fn shade(p: vec3<f32>, normal: vec3<f32>, material: Material) -> vec3<f32> {
     let t2 = cross(n, t1);
     let entry = ltc_lookup(material.roughness, cos_v);
     let specular_albedo = material.f0 * entry.norm + (vec3<f32>(1.0) - material.f0) * entry.fresnel;
+    // Per-light specular (per_light.wgsl) for the clipped polygon lights below, when compiled in.
+    let alpha = material.roughness * material.roughness;
+    let lobe = per_light_lobe(entry, alpha * alpha, vec3<f32>(l, 0.0, cos_v));
     var radiance = vec3<f32>(0.0);
     // Shape lights (shape_lights.wgsl); with Frame.horizon = 1 polygon lights by the sphere
     // approximation (sphere_approximation.wgsl) instead of the clipping loops below.
@@ -448,7 +471,7 @@ fn shade(p: vec3<f32>, normal: vec3<f32>, material: Material) -> vec3<f32> {
         var i = 0u;
         loop {
             let r = integrate_convex(i, p, t1, t2, n, entry.m_inv);
-            radiance += lights[i].radiance * (material.diffuse * r.x + specular_albedo * r.y);
+            radiance += lights[i].radiance * (material.diffuse * r.diffuse + light_specular(lobe, r.specular, material.f0, specular_albedo));
             continuing {
                 i++;
                 break if i >= frame.convex_lights;
@@ -459,7 +482,7 @@ fn shade(p: vec3<f32>, normal: vec3<f32>, material: Material) -> vec3<f32> {
         var i = frame.convex_lights;
         loop {
             let r = integrate_light(i, p, t1, t2, n, entry.m_inv);
-            radiance += lights[i].radiance * (material.diffuse * r.x + specular_albedo * r.y);
+            radiance += lights[i].radiance * (material.diffuse * r.diffuse + light_specular(lobe, r.specular, material.f0, specular_albedo));
             continuing {
                 i++;
                 break if i >= frame.light_count;

@@ -166,47 +166,6 @@ fn tex_fetch(base: vec3<f32>, r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>, r3: v
     return TexFetch(uv, select(0.0, sigma, abs(sigma) < F32_MAX));
 }
 
-// edge_z_from's whole vector: (a x b)/|a x b| theta / (2 pi), the edge's share of the vector
-// form factor (Heitz et al. 2016, eq. 11 before taking z), with the same operations for its z.
-fn tex_edge_from(a: vec3<f32>, e: vec3<f32>) -> vec3<f32> {
-    let b = a + e;
-    if !(dot(a, a) > 0.0 && dot(b, b) > 0.0) {
-        return vec3<f32>(0.0);
-    }
-    let l = inverseSqrt(dot(a, a)) * inverseSqrt(dot(b, b));
-    let c = cross(a, e) * l;
-    return c * theta_over_sin_fast(dot(a, b) * l, dot(c, c));
-}
-
-// Stage2 with the vector sum.
-struct TexStage2 {
-    sum: vec3<f32>,
-    exit: vec3<f32>,
-    entry: vec3<f32>,
-    found_exit: bool,
-    found_entry: bool,
-}
-
-// stage2_piece with the vector sum.
-fn tex_stage2_piece(s: TexStage2, on: bool, specular_base: vec3<f32>, m_inv: vec4<f32>, r0: vec3<f32>, r1: vec3<f32>) -> TexStage2 {
-    var out = s;
-    let s0 = apply_m_inv(m_inv, r0);
-    let s1 = apply_m_inv(m_inv, r1);
-    let s0_in = specular_base.z + s0.z >= 0.0;
-    let s1_in = specular_base.z + s1.z >= 0.0;
-    let y = crossing(specular_base, s0, s1);
-    let u0 = select(y, s0, s0_in);
-    let u1 = select(y, s1, s1_in);
-    out.sum += select(vec3<f32>(0.0), tex_edge_from(specular_base + u0, u1 - u0), on && (s0_in || s1_in));
-    let exits = on && s0_in && !s1_in;
-    let enters = on && !s0_in && s1_in;
-    out.exit = select(out.exit, y, exits);
-    out.found_exit = out.found_exit || exits;
-    out.entry = select(out.entry, y, enters);
-    out.found_entry = out.found_entry || enters;
-    return out;
-}
-
 // A textured quad's response at a point: the diffuse form factor and the LTC specular integral,
 // each times the texture fetched for its own lobe (no albedo, no radiance).
 struct TexturedResponse {
@@ -245,7 +204,7 @@ fn textured_response(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3
     var y1 = vec3<f32>(0.0);
     var found_x1 = false;
     var found_y1 = false;
-    var stage2 = TexStage2(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, false);
+    var stage2 = Stage2(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, false);
     var a = local * textured.lights[i].light.offsets[0].xyz;
     var k = 0u;
     loop {
@@ -257,12 +216,12 @@ fn textured_response(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3
         let r1 = select(x, b, b_in);
         let on = a_in || b_in;
         points += u32(a_in) + u32(a_in != b_in);
-        diffuse += select(vec3<f32>(0.0), tex_edge_from(base + r0, r1 - r0), on);
+        diffuse += select(vec3<f32>(0.0), edge_vector_fast_from(base + r0, r1 - r0), on);
         x1 = select(x1, x, a_in && !b_in);
         found_x1 = found_x1 || (a_in && !b_in);
         y1 = select(y1, x, b_in && !a_in);
         found_y1 = found_y1 || (b_in && !a_in);
-        stage2 = tex_stage2_piece(stage2, on, specular_base, m_inv, r0, r1);
+        stage2 = stage2_piece(stage2, on, specular_base, m_inv, r0, r1);
         a = b;
         continuing {
             k++;
@@ -270,12 +229,12 @@ fn textured_response(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3
         }
     }
     let closes = found_x1 && found_y1;
-    diffuse += select(vec3<f32>(0.0), tex_edge_from(base + x1, y1 - x1), closes);
-    stage2 = tex_stage2_piece(stage2, closes, specular_base, m_inv, x1, y1);
+    diffuse += select(vec3<f32>(0.0), edge_vector_fast_from(base + x1, y1 - x1), closes);
+    stage2 = stage2_piece(stage2, closes, specular_base, m_inv, x1, y1);
     let x2 = stage2.exit;
     let y2 = stage2.entry;
     let specular = stage2.sum
-        + select(vec3<f32>(0.0), tex_edge_from(specular_base + x2, y2 - x2), stage2.found_exit && stage2.found_entry);
+        + select(vec3<f32>(0.0), edge_vector_fast_from(specular_base + x2, y2 - x2), stage2.found_exit && stage2.found_entry);
     let orientation = select(1.0, -1.0, side > 0.0);
     let ok = lit && points >= 3u && largest > 0.0;
     // The lobes' average directions, pointing to the light.

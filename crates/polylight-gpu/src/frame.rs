@@ -52,6 +52,8 @@ pub struct GpuFrame {
     textured: TexturedBuffers,
     /// How polygon lights meet the horizon (the renderer's at `prepare`, then [`Self::set_horizon`]).
     horizon: polylight::Horizon,
+    /// Polygon lights' specular (the renderer's at `prepare`, then [`Self::set_specular`]).
+    specular: polylight::SpecularMode,
     /// The frame uniform last written (its counts pick the variant).
     uniform: FrameUniform,
     /// The scene has textured quads (not counted in the uniform).
@@ -178,9 +180,10 @@ impl GpuFrame {
             shape_lights,
             textured,
             horizon,
+            specular: renderer.specular(),
             uniform,
             textured_lights: has_textured_lights(scene),
-            variant: ShadeVariant::of(&uniform, has_textured_lights(scene)),
+            variant: ShadeVariant::of(&uniform, has_textured_lights(scene), renderer.specular()),
             visibility_group,
             shade_group,
             normal_t_view,
@@ -209,7 +212,7 @@ impl GpuFrame {
         uniform.horizon = horizon_code_of(self.horizon);
         self.uniform = uniform;
         self.textured_lights = has_textured_lights(scene);
-        self.variant = ShadeVariant::of(&uniform, self.textured_lights);
+        self.variant = ShadeVariant::of(&uniform, self.textured_lights, self.specular);
         queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniform));
         queue.write_buffer(&self.objects, 0, &non_empty(&data.objects));
         let mut regroup = false;
@@ -251,9 +254,22 @@ impl GpuFrame {
     pub fn set_horizon(&mut self, horizon: polylight::Horizon) {
         self.horizon = horizon;
         self.uniform.horizon = horizon_code_of(horizon);
-        self.variant = ShadeVariant::of(&self.uniform, self.textured_lights);
+        self.variant = ShadeVariant::of(&self.uniform, self.textured_lights, self.specular);
         let offset = std::mem::offset_of!(FrameUniform, horizon) as u64;
         self.renderer.queue.write_buffer(&self.frame_buffer, offset, bytemuck::bytes_of(&horizon_code_of(horizon)));
+    }
+
+    /// How polygon lights' specular is shaded in the next draws (see
+    /// [`GpuRenderer::set_specular`]); picks the shade pipeline only, nothing is uploaded.
+    pub fn set_specular(&mut self, specular: polylight::SpecularMode) {
+        self.specular = specular;
+        self.variant = ShadeVariant::of(&self.uniform, self.textured_lights, specular);
+    }
+
+    /// The specular mode in use.
+    #[must_use]
+    pub fn specular(&self) -> polylight::SpecularMode {
+        self.specular
     }
 
     /// The horizon treatment of polygon lights in use.

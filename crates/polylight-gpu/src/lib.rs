@@ -25,7 +25,7 @@
 //!    `theta_over_sin_fast` (diffuse: the horizon-clipped contour with `M = I`). Convex lights
 //!    (the host tests each, [`gpu_types::is_convex`]) take a branch-free path of `2 N + 3` edge
 //!    integrals whether or not a clip cuts; other lights the general one (star terms).
-//!    Specular is `I (f0 norm + (1 - f0) fresnel)` per channel. Textured quads
+//!    Specular is `I (f0 norm + (1 - f0) fresnel)` per channel, or per light (below). Textured quads
 //!    (`shaders/texture.wgsl`, [`light_texture`]) take the convex path with vector sums: the
 //!    integral is its z, the sum itself the lobe's average direction, whose hit on the light's
 //!    plane (inverse bilinear) and blur pick the prefiltered texel (Heitz et al. 2016, section
@@ -51,6 +51,16 @@
 //! approximation (`Horizon::SphereApproximation`, `shaders/sphere_approximation.wgsl`: the
 //! unclipped transformed polygon's vector form factor through the same closed form), a uniform
 //! flag, so switching needs no new pipeline.
+//!
+//! **Specular** ([`GpuRenderer::set_specular`], [`GpuFrame::set_specular`]): the table's split
+//! (`polylight::SpecularMode::TABLE`, the default) or per light (`shaders/per_light.wgsl`,
+//! `polylight::per_light` in f32): the clipped paths sum the specular contour as a vector form
+//! factor `F` (its z is the integral), and `L = M F` gives each light's Schlick weight and the
+//! GGX lobe's ratio to the LTC there, blended by the light's share of the lobe. Pipeline
+//! overrides (`SHADE_PER_LIGHT_FRESNEL`, `SHADE_PER_LIGHT_LOBE`) compile it in, so the table
+//! mode's shader is unchanged. The sphere approximation, shape lights and textured quads keep
+//! the table's specular, as the CPU's `shade_point_in` does. `tests/parity.rs` checks every
+//! scene against the f64 `render_cpu_scalar_with` with the clipped path's tolerances.
 //!
 //! A [`GpuFrame`] ([`GpuRenderer::prepare`]) keeps a scene's buffers and targets:
 //! [`GpuFrame::update`] moves the camera and lights by buffer writes, and

@@ -5,7 +5,7 @@ use crate::frame::{GpuFrame, GpuRender};
 use crate::gpu_types::{FrameUniform, Vertex, horizon_code};
 use crate::shaders::{SHADE_OVERRIDES, SHADE_WGSL, VISIBILITY_WGSL};
 use crate::table::{TableFormat, table_bytes};
-use polylight::{Horizon, LtcTable};
+use polylight::{Fresnel, Horizon, LobeShape, LtcTable, SpecularMode};
 use polylight_render::{HdrImage, Scene};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -37,6 +37,8 @@ pub struct GpuRenderer {
     pub(crate) max_texture_side: u32,
     /// How polygon lights meet the horizon in frames prepared from now on.
     horizon: Horizon,
+    /// How polygon lights' specular is shaded in frames prepared from now on.
+    specular: SpecularMode,
 }
 
 impl GpuRenderer {
@@ -127,6 +129,7 @@ impl GpuRenderer {
             shade_layout,
             max_texture_side,
             horizon: Horizon::Clip,
+            specular: SpecularMode::TABLE,
         })
     }
 
@@ -181,6 +184,31 @@ impl GpuRenderer {
     #[must_use]
     pub fn horizon(&self) -> Horizon {
         self.horizon
+    }
+
+    /// How the specular of polygon lights clipped exactly is shaded: [`SpecularMode::TABLE`]
+    /// (the default: the table's Fresnel split and LTC, as engines reading the tables do) or
+    /// the per-light modes of `polylight::per_light` (`shaders/per_light.wgsl`: the Schlick
+    /// weight and the lobe's shape at each light's direction; more accurate, a few more
+    /// operations per light). The sphere approximation, shape lights and textured quads keep
+    /// the table's specular in every mode, as `polylight_render::cpu::shade_point_in` does.
+    /// Applies to frames prepared after the call; [`GpuFrame::set_specular`] changes a prepared
+    /// frame.
+    pub fn set_specular(&mut self, specular: SpecularMode) {
+        self.specular = specular;
+    }
+
+    /// [`Self::set_specular`] by value.
+    #[must_use]
+    pub fn with_specular(mut self, specular: SpecularMode) -> Self {
+        self.specular = specular;
+        self
+    }
+
+    /// The specular mode of newly prepared frames.
+    #[must_use]
+    pub fn specular(&self) -> SpecularMode {
+        self.specular
     }
 
     /// The texel format the LTC table was uploaded in.
@@ -415,23 +443,29 @@ fn shade_pipeline(
 /// objects or lights the frame does not have (each block keeps its own runtime condition), so
 /// every variant computes the same image. Fewer blocks make a much faster shader on llvmpipe,
 /// which runs every block of a shader whatever its condition (`examples/pass_timing.rs`).
+///
+/// The specular mode is part of the variant too (`SHADE_PER_LIGHT_FRESNEL` and
+/// `SHADE_PER_LIGHT_LOBE`, false by default): unlike the blocks it changes the image.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(crate) struct ShadeVariant {
     /// Blocks in, in the order of [`SHADE_OVERRIDES`].
     blocks: [bool; SHADE_OVERRIDES.len()],
+    /// The specular of exactly clipped polygon lights.
+    specular: SpecularMode,
 }
 
 impl Default for ShadeVariant {
-    /// Every block in: the pipeline compiled at start-up, right for any frame.
+    /// Every block in, the table's specular: the pipeline compiled at start-up.
     fn default() -> Self {
-        Self { blocks: [true; SHADE_OVERRIDES.len()] }
+        Self { blocks: [true; SHADE_OVERRIDES.len()], specular: SpecularMode::TABLE }
     }
 }
 
 impl ShadeVariant {
     /// The variant of a frame with `uniform`'s counts and horizon mode; `textured_lights`: the
-    /// frame has textured quads (their count is not in the uniform).
-    pub(crate) fn of(uniform: &FrameUniform, textured_lights: bool) -> Self {
+    /// frame has textured quads (their count is not in the uniform); `specular`: the frame's
+    /// mode (the table's when no exactly clipped polygon light uses it).
+    pub(crate) fn of(uniform: &FrameUniform, textured_lights: bool, specular: SpecularMode) -> Self {
         let u = uniform;
         let approximate = u.horizon != horizon_code::CLIP;
         Self {
@@ -448,12 +482,18 @@ impl ShadeVariant {
                 u.shape_lights > u.ellipse_end,
                 textured_lights,
             ],
+            specular: if !approximate && u.light_count > 0 { specular } else { SpecularMode::TABLE },
         }
     }
 
     /// The pipeline constants of this variant (1 in, 0 out).
     pub(crate) fn constants(&self) -> Vec<(&'static str, f64)> {
-        SHADE_OVERRIDES.iter().zip(self.blocks).map(|(name, on)| (*name, f64::from(u8::from(on)))).collect()
+        let flag = |on: bool| f64::from(u8::from(on));
+        let mut constants: Vec<_> =
+            SHADE_OVERRIDES.iter().zip(self.blocks).map(|(name, on)| (*name, flag(on))).collect();
+        constants.push(("SHADE_PER_LIGHT_FRESNEL", flag(self.specular.fresnel == Fresnel::PerLight)));
+        constants.push(("SHADE_PER_LIGHT_LOBE", flag(self.specular.lobe == LobeShape::PerLight)));
+        constants
     }
 }
 

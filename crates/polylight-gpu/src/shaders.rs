@@ -22,6 +22,7 @@ pub const SHADE_WGSL: &str = concat!(
     include_str!("../shaders/common.wgsl"),
     include_str!("../shaders/hit.wgsl"),
     include_str!("../shaders/shade.wgsl"),
+    include_str!("../shaders/per_light.wgsl"),
     include_str!("../shaders/horizon.wgsl"),
     include_str!("../shaders/line.wgsl"),
     include_str!("../shaders/ellipse.wgsl"),

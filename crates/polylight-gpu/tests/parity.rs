@@ -5,9 +5,9 @@
 
 mod common;
 
-use polylight::{Horizon, LtcTable};
+use polylight::{Horizon, LtcTable, SpecularMode};
 use polylight_gpu::{GpuRender, GpuRenderer};
-use polylight_render::cpu::{render_cpu_scalar, shade_point_with};
+use polylight_render::cpu::{render_cpu_scalar, render_cpu_scalar_with, shade_point_with};
 use polylight_render::{CameraRays, HdrImage, Scene, SceneGeometry};
 use std::path::PathBuf;
 
@@ -136,6 +136,37 @@ fn gpu_sphere_approximation_matches_the_core() {
         let g = gpu.render_detailed(&scene, WIDTH, HEIGHT).unwrap_or_else(|e| panic!("{name}: {e}"));
         compare(&format!("{name} (sphere approximation)"), &gpu, &scene, &cpu, &g);
     }
+}
+
+/// Every scene with per-light specular in each per-light mode
+/// (`GpuRenderer::set_specular`, shaders/per_light.wgsl) against the CPU's f64
+/// `render_cpu_scalar_with(.., mode)` (`polylight::PerLightLobe` per light), by the same method
+/// and tolerances: the shader's direction is the same vector form factor summed in f32, and
+/// the GGX and LTC densities are the core's formulas. A run that ignored the mode fails: the
+/// per-light image of the default scene differs from the table's by more than the p99 bound
+/// (checked below, so the comparison cannot pass by shading the table twice).
+#[test]
+fn gpu_per_light_matches_the_core() {
+    let Some(mut gpu) = common::renderer("gpu_per_light_matches_the_core") else { return };
+    for mode in [SpecularMode::PER_LIGHT, SpecularMode::PER_LIGHT_FRESNEL, SpecularMode::PER_LIGHT_LOBE] {
+        gpu.set_specular(mode);
+        for (name, scene) in scenes() {
+            let cpu = render_cpu_scalar_with(&scene, WIDTH, HEIGHT, mode);
+            let g = gpu.render_detailed(&scene, WIDTH, HEIGHT).unwrap_or_else(|e| panic!("{name}: {e}"));
+            compare(&format!("{name} ({mode})"), &gpu, &scene, &cpu.image, &g);
+        }
+    }
+    let scene = Scene::default_scene();
+    let table = render_cpu_scalar(&scene, WIDTH, HEIGHT).image;
+    let per_light = render_cpu_scalar_with(&scene, WIDTH, HEIGHT, SpecularMode::PER_LIGHT).image;
+    let moved = table
+        .pixels
+        .iter()
+        .flatten()
+        .zip(per_light.pixels.iter().flatten())
+        .filter(|(a, b)| (f64::from(**a) - f64::from(**b)).abs() > P99_TOLERANCE * f64::from(a.abs()).max(1e-3))
+        .count();
+    assert!(moved * 20 > table.pixels.len() * 3, "per-light changes only {moved} channel values of the default scene");
 }
 
 /// Compares a GPU render with the CPU's f64 image of the same scene by the method and

@@ -54,7 +54,7 @@ fn texture_test(@builtin(global_invocation_id) id: vec3<u32>) {
     tex_results[id.x] = TexResult(
         vec4<f32>(r.diffuse, 0.0),
         vec4<f32>(r.specular, 0.0),
-        vec4<f32>(u, 0.0, 0.0),
+        vec4<f32>(u.diffuse, u.specular.z, 0.0, 0.0),
         vec4<f32>(r.diffuse_fetch, 0.0),
         vec4<f32>(r.specular_fetch, 0.0),
     );

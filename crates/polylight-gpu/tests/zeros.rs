@@ -1,10 +1,11 @@
 //! Configurations whose radiance is exactly 0 by construction: no lights, a one-sided light
 //! seen from behind, a light entirely below the horizon. The GPU must give exactly 0 there
-//! (the early-outs of shade_point, not small numbers), agree with the CPU's f64 reference, and
+//! (the early-outs of shade_point, not small numbers) in every specular mode, agree with the CPU's f64 reference, and
 //! never produce NaN. Skips without a GPU adapter (fails with `POLYLIGHT_REQUIRE_GPU=1`).
 
 mod common;
 
+use polylight::SpecularMode;
 use polylight_render::Scene;
 use polylight_render::cpu::render_cpu_scalar;
 
@@ -28,11 +29,14 @@ material = "floor"
 fn check_black(name: &str, lights: &str) {
     let Some(gpu) = common::renderer(name) else { return };
     let scene = Scene::parse(&format!("{CAMERA_AND_FLOOR}{lights}"), name).unwrap();
-    let g = gpu.render_detailed(&scene, 64, 36).unwrap();
-    let floor_pixels = g.objects.iter().filter(|&&o| o == 1).count();
-    assert!(floor_pixels > 64 * 36 / 4, "{name}: the floor covers only {floor_pixels} pixels");
-    assert_eq!(g.non_finite_pixels, 0, "{name}");
-    assert!(g.image.pixels.iter().flatten().all(|&c| c == 0.0), "{name}: GPU image is not exactly black");
+    // In every specular mode: per light, an unlit light must not become NaN or a small number.
+    for mode in [SpecularMode::TABLE, SpecularMode::PER_LIGHT, SpecularMode::PER_LIGHT_LOBE] {
+        let g = gpu.clone().with_specular(mode).render_detailed(&scene, 64, 36).unwrap();
+        let floor_pixels = g.objects.iter().filter(|&&o| o == 1).count();
+        assert!(floor_pixels > 64 * 36 / 4, "{name}: the floor covers only {floor_pixels} pixels");
+        assert_eq!(g.non_finite_pixels, 0, "{name} ({mode})");
+        assert!(g.image.pixels.iter().flatten().all(|&c| c == 0.0), "{name} ({mode}): GPU image is not exactly black");
+    }
     let cpu = render_cpu_scalar(&scene, 64, 36);
     assert!(cpu.image.pixels.iter().flatten().all(|&c| c == 0.0), "{name}: CPU image is not black");
 }

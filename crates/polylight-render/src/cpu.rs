@@ -40,7 +40,9 @@ use glam::{DMat3, DVec3};
 use polylight::horizon::transformed_sphere_form_factor;
 use polylight::polygon::form_factor;
 use polylight::texture::{TexturedQuad, textured_form_factor};
-use polylight::{Horizon, LtcTable, PerLightLobe, Polygon, ShadingFrame, Sides, SpecularLobe, SpecularMode};
+use polylight::{
+    Horizon, LtcTable, PerLightLobe, Polygon, ShadingFrame, Sides, SpecularLobe, SpecularMode, TableEntry,
+};
 use rayon::prelude::*;
 
 /// A CPU-rendered image and what went wrong while making it.
@@ -381,7 +383,7 @@ pub fn shade_point_with(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3, 
 
 /// [`shade_point`] with the specular of the untextured polygon lights in `mode`: for
 /// [`SpecularMode::TABLE`] the same bits; otherwise `polylight::PerLightLobe` per light (set
-/// up once per point, with its own table lookup), its Schlick weight and lobe ratio applied per
+/// up once per point from the point's own table lookup), its Schlick weight and lobe ratio applied per
 /// colour channel. Textured quads and shape lights are shaded as [`shade_point`] does.
 #[must_use]
 pub fn shade_point_in(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3, mode: SpecularMode) -> DVec3 {
@@ -390,7 +392,7 @@ pub fn shade_point_in(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3, mo
     }
     let Some(point) = PointShading::new(scene, table, hit, eye) else { return DVec3::ZERO };
     let material = &scene.materials[hit.material];
-    let lobe = PerLightLobe::new(table, material.alpha(), point.local_view);
+    let lobe = PerLightLobe::from_lookup(point.lobe, point.entry, material.alpha(), point.local_view);
     let f0 = material.f0();
     let mut radiance = DVec3::ZERO;
     for light in scene.lights.iter().filter(|l| l.texture.is_none()) {
@@ -420,6 +422,8 @@ struct PointShading {
     position: DVec3,
     to_local: DMat3,
     lobe: SpecularLobe,
+    /// The table entry `lobe` came from (per-light shading reuses the lookup).
+    entry: TableEntry,
     /// The unit view in the local frame.
     local_view: DVec3,
     /// `f0 norm + (1 - f0) fresnel` per channel.
@@ -441,6 +445,7 @@ impl PointShading {
             position: hit.position,
             to_local: frame.to_local_matrix(),
             lobe,
+            entry,
             local_view: frame.local_view(),
             specular_albedo: f0 * norm + (DVec3::ONE - f0) * fresnel,
             diffuse_color: material.diffuse_color(),

@@ -155,8 +155,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             named.push((t.clone(), LtcTable::read(Path::new(t))?));
         }
     }
-    let lobe_only = SpecularMode { lobe: polylight::LobeShape::PerLight, ..SpecularMode::TABLE };
-    let all = [SpecularMode::TABLE, SpecularMode::PER_LIGHT_FRESNEL, lobe_only, SpecularMode::PER_LIGHT];
+    let all =
+        [SpecularMode::TABLE, SpecularMode::PER_LIGHT_FRESNEL, SpecularMode::PER_LIGHT_LOBE, SpecularMode::PER_LIGHT];
     let modes: Vec<SpecularMode> = match std::env::var("SPECULAR") {
         Ok(names) => names
             .split(',')

@@ -13,8 +13,8 @@
 //!   `G2 = 1 / (1 + Lambda(V) + Lambda(L))`. The fitted lobe is `f cos = D G2 / (4 V.z)` with
 //!   Fresnel 1; Schlick's Fresnel enters through two table terms:
 //!   `specular = LTC integral * (f0 norm + (1 - f0) fresnel)`. [`SpecularMode::PER_LIGHT`]
-//!   ([`per_light`]) is an option of the f64 API that takes the Fresnel weight and the true
-//!   lobe's ratio to the LTC at each light.
+//!   ([`per_light`]) is an option of the f64 API (and of `polylight-gpu`'s WGSL) that takes the
+//!   Fresnel weight and the true lobe's ratio to the LTC at each light.
 //! - **Lights** emit radiance 1 per unit colour. A one-sided light emits toward its normal,
 //!   the right-hand-rule (Newell) normal of its vertex order: its vertices appear
 //!   counter-clockwise from the lit side. Two-sided lights emit on both sides. Positions are

@@ -15,7 +15,14 @@ use std::f64::consts::FRAC_1_PI;
 /// inverse.
 #[must_use]
 pub fn horizon_mass(m_inv: DMat3) -> f64 {
-    let n = m_inv.inverse().row(2);
+    horizon_mass_from_m(m_inv.inverse())
+}
+
+/// [`horizon_mass`] from `M` itself (only its third row is read), for callers that already
+/// hold it. 0 for a matrix that is not finite or whose third row is 0.
+#[must_use]
+pub fn horizon_mass_from_m(m: DMat3) -> f64 {
+    let n = m.row(2);
     let mass = 0.5 * (1.0 + n.z / n.length());
     if mass.is_finite() { mass } else { 0.0 }
 }

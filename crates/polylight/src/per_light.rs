@@ -38,14 +38,14 @@
 
 use crate::brdf::Ggx;
 use crate::brdf::fresnel::schlick_weight;
-use crate::ltc::horizon_mass;
+use crate::ltc::horizon_mass_from_m;
 use crate::polygon::{Polygon, Sides, clipped_vector_form_factor};
 use crate::shade::SpecularLobe;
-use crate::table::LtcTable;
+use crate::table::{LtcTable, TableEntry};
 use glam::{DMat3, DVec3};
 
 /// How specular shading weighs Schlick's Fresnel.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Fresnel {
     /// The table's two terms, `f0 norm + (1 - f0) fresnel`, for every light: what engines that
     /// read these tables do.
@@ -57,7 +57,7 @@ pub enum Fresnel {
 }
 
 /// What specular shading takes for the lobe's shape.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum LobeShape {
     /// The table's LTC alone, `norm * D_ltc`: what engines that read these tables do.
     #[default]
@@ -68,7 +68,7 @@ pub enum LobeShape {
 }
 
 /// The specular shading mode: Fresnel and lobe, each the table's or per light.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct SpecularMode {
     /// How Schlick's Fresnel is weighed.
     pub fresnel: Fresnel,
@@ -81,6 +81,8 @@ impl SpecularMode {
     pub const TABLE: Self = Self { fresnel: Fresnel::Split, lobe: LobeShape::Ltc };
     /// Per-light Fresnel, the table's lobe.
     pub const PER_LIGHT_FRESNEL: Self = Self { fresnel: Fresnel::PerLight, lobe: LobeShape::Ltc };
+    /// The lobe per light, the table's Fresnel split.
+    pub const PER_LIGHT_LOBE: Self = Self { fresnel: Fresnel::Split, lobe: LobeShape::PerLight };
     /// Fresnel and lobe both per light: the most accurate.
     pub const PER_LIGHT: Self = Self { fresnel: Fresnel::PerLight, lobe: LobeShape::PerLight };
 
@@ -154,6 +156,14 @@ impl PerLightLobe {
     #[must_use]
     pub fn new(table: &LtcTable, alpha: f64, view: DVec3) -> Self {
         let (lobe, entry) = SpecularLobe::unit(table, alpha, view);
+        Self::from_lookup(lobe, entry, alpha, view)
+    }
+
+    /// [`Self::new`] from a lookup already made: `lobe` and `entry` as [`SpecularLobe::unit`]
+    /// returns them for the same `alpha` and `view` (a renderer that also needs the table's
+    /// albedo per colour channel looks up once).
+    #[must_use]
+    pub fn from_lookup(lobe: SpecularLobe, entry: TableEntry, alpha: f64, view: DVec3) -> Self {
         let norm = f64::from(entry.norm);
         let lobe_weight = if norm > 0.0 { (f64::from(entry.fresnel) / norm).clamp(0.0, 1.0) } else { 0.0 };
         // Tables are only checked finite, and bilinear filtering could in principle land on a
@@ -163,7 +173,7 @@ impl PerLightLobe {
         let det_m_inv = m_inv.determinant().abs();
         let invertible = det_m_inv.is_normal();
         let m = if invertible { m_inv.inverse() } else { DMat3::ZERO };
-        let horizon_mass = if invertible { horizon_mass(m_inv) } else { 0.0 };
+        let horizon_mass = if invertible { horizon_mass_from_m(m) } else { 0.0 };
         Self {
             m_inv,
             m,
@@ -176,7 +186,7 @@ impl PerLightLobe {
         }
     }
 
-    /// The LTC's mass above the horizon ([`horizon_mass`]): the integral of a light that holds
+    /// The LTC's mass above the horizon ([`crate::ltc::horizon_mass`]): the integral of a light that holds
     /// the whole lobe.
     #[must_use]
     pub fn horizon_mass(&self) -> f64 {

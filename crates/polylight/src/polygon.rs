@@ -268,17 +268,28 @@ pub fn form_factor(polygon: &Polygon, sides: Sides) -> f64 {
 /// ([`crate::horizon`]).
 #[must_use]
 pub fn vector_form_factor_of(polygon: &Polygon, sides: Sides, m_inv: DMat3) -> Option<DVec3> {
+    let orientation = emitting_orientation(polygon, sides)?;
+    Some(orientation * vector_form_factor(image_under(polygon.vertices(), m_inv).points()))
+}
+
+/// The sign that orients the light's contour toward its emitting side as seen from the origin
+/// (a light lit from its front is counter-clockwise there: -1), or `None` where it gives
+/// nothing: a one-sided light seen from behind, a light whose plane contains the origin.
+fn emitting_orientation(polygon: &Polygon, sides: Sides) -> Option<f64> {
     let side = polygon.scaled_origin_side();
     if side == 0.0 || (sides == Sides::One && side < 0.0) {
         return None;
     }
+    Some(if side > 0.0 { -1.0 } else { 1.0 })
+}
+
+/// The points mapped by `m_inv`.
+fn image_under(points: &[DVec3], m_inv: DMat3) -> Contour {
     let mut image = Contour::new();
-    for p in polygon.vertices() {
+    for p in points {
         image.push(m_inv * *p);
     }
-    // Seen from the origin, a light lit from its front is counter-clockwise: flip it.
-    let orientation = if side > 0.0 { -1.0 } else { 1.0 };
-    Some(orientation * vector_form_factor(image.points()))
+    image
 }
 
 /// `(1/pi) ∫ max(0, w.z) dw` over the image of the light under the linear map `m_inv`
@@ -306,22 +317,14 @@ pub fn clipped_vector_form_factor(
     m_inv: DMat3,
     clip_horizon_first: bool,
 ) -> Option<DVec3> {
-    let side = polygon.scaled_origin_side();
-    if side == 0.0 || (sides == Sides::One && side < 0.0) {
-        return None;
-    }
-    let mut image = Contour::new();
-    if clip_horizon_first {
+    let orientation = emitting_orientation(polygon, sides)?;
+    let image = if clip_horizon_first {
         let mut horizon = Contour::new();
         clip_to_upper_hemisphere(polygon.vertices(), &mut horizon);
-        for p in horizon.points() {
-            image.push(m_inv * *p);
-        }
+        image_under(horizon.points(), m_inv)
     } else {
-        for p in polygon.vertices() {
-            image.push(m_inv * *p);
-        }
-    }
+        image_under(polygon.vertices(), m_inv)
+    };
     if image.len() < 3 {
         return None;
     }
@@ -330,7 +333,5 @@ pub fn clipped_vector_form_factor(
     if clipped.len() < 3 {
         return None;
     }
-    // Seen from the origin, a light lit from its front is counter-clockwise: flip it.
-    let orientation = if side > 0.0 { -1.0 } else { 1.0 };
     Some(orientation * vector_form_factor(clipped.points()))
 }
