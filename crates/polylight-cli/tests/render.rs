@@ -208,7 +208,8 @@ fn specular_option_renders_per_light_on_the_cpu() {
 
 /// `--specular per-light` on the GPU (per_light.wgsl): differs from the GPU's table image and
 /// stays within 0.1% (mean relative, over pixels brighter than 1e-3) of the CPU's f64
-/// per-light image (`polylight-gpu`'s parity tests bound it per pixel; median 2.5e-7 there).
+/// per-light image (`polylight-gpu`'s parity tests bound it per pixel; per-scene medians of at
+/// most 2.2e-6 there).
 /// Skipped without an adapter, as above.
 #[test]
 fn specular_option_reaches_the_gpu() {

@@ -266,7 +266,8 @@ impl GpuFrame {
         self.variant = ShadeVariant::of(&self.uniform, self.textured_lights, specular);
     }
 
-    /// The specular mode in use.
+    /// The specular mode asked for (the sphere approximation shades with the table's whatever
+    /// it is).
     #[must_use]
     pub fn specular(&self) -> polylight::SpecularMode {
         self.specular

@@ -57,10 +57,13 @@
 //! `polylight::per_light` in f32): the clipped paths sum the specular contour as a vector form
 //! factor `F` (its z is the integral), and `L = M F` gives each light's Schlick weight and the
 //! GGX lobe's ratio to the LTC there, blended by the light's share of the lobe. Pipeline
-//! overrides (`SHADE_PER_LIGHT_FRESNEL`, `SHADE_PER_LIGHT_LOBE`) compile it in, so the table
-//! mode's shader is unchanged. The sphere approximation, shape lights and textured quads keep
-//! the table's specular, as the CPU's `shade_point_in` does. `tests/parity.rs` checks every
-//! scene against the f64 `render_cpu_scalar_with` with the clipped path's tolerances.
+//! overrides (`SHADE_PER_LIGHT_FRESNEL`, `SHADE_PER_LIGHT_LOBE`) compile it in; in the table
+//! mode the sums' x and y are dead code, which the driver's compiler drops, and every result
+//! is computed by the same operations as before. Shape lights and textured quads keep the
+//! table's specular (as the CPU's `shade_point_in` does), and so does the sphere
+//! approximation, which has no per-light form (the CLI refuses the combination).
+//! `tests/parity.rs` checks every scene, and a non-convex light, against the f64
+//! `render_cpu_scalar_with` with the clipped path's tolerances.
 //!
 //! A [`GpuFrame`] ([`GpuRenderer::prepare`]) keeps a scene's buffers and targets:
 //! [`GpuFrame::update`] moves the camera and lights by buffer writes, and

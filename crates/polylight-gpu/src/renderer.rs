@@ -190,8 +190,9 @@ impl GpuRenderer {
     /// (the default: the table's Fresnel split and LTC, as engines reading the tables do) or
     /// the per-light modes of `polylight::per_light` (`shaders/per_light.wgsl`: the Schlick
     /// weight and the lobe's shape at each light's direction; more accurate, a few more
-    /// operations per light). The sphere approximation, shape lights and textured quads keep
-    /// the table's specular in every mode, as `polylight_render::cpu::shade_point_in` does.
+    /// operations per light). Shape lights and textured quads keep the table's specular in
+    /// every mode, as `polylight_render::cpu::shade_point_in` does, and so does the sphere
+    /// approximation (it has no per-light form).
     /// Applies to frames prepared after the call; [`GpuFrame::set_specular`] changes a prepared
     /// frame.
     pub fn set_specular(&mut self, specular: SpecularMode) {

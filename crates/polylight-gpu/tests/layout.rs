@@ -55,18 +55,27 @@ fn every_wgsl_module_validates_and_translates() {
         // first as wgpu does: all on, all off, and each one alone on and alone off (all 2^11
         // combinations would take minutes; each block is independent of the others).
         let count = SHADE_OVERRIDES.len();
-        let variants: Vec<u32> = if name == "shade" {
-            let all = (1u32 << count) - 1;
-            [all, 0].into_iter().chain((0..count).flat_map(|bit| [1 << bit, all & !(1 << bit)])).collect()
+        // The per-light specular switches (per_light.wgsl, false by default) in all four
+        // combinations, with every block on.
+        let (all, table) = ((1u32 << count) - 1, (false, false));
+        let variants: Vec<(u32, (bool, bool))> = if name == "shade" {
+            [all, 0]
+                .into_iter()
+                .chain((0..count).flat_map(|bit| [1 << bit, all & !(1 << bit)]))
+                .map(|v| (v, table))
+                .chain([(true, false), (false, true), (true, true)].map(|p| (all, p)))
+                .collect()
         } else {
-            vec![0]
+            vec![(0, table)]
         };
-        for variant in variants {
+        for (variant, (per_light_fresnel, per_light_lobe)) in variants {
             let mut constants = naga::back::PipelineConstants::default();
             if name == "shade" {
                 for (bit, key) in SHADE_OVERRIDES.into_iter().enumerate() {
                     constants.insert(key.to_owned(), f64::from((variant >> bit) & 1));
                 }
+                constants.insert("SHADE_PER_LIGHT_FRESNEL".to_owned(), f64::from(u8::from(per_light_fresnel)));
+                constants.insert("SHADE_PER_LIGHT_LOBE".to_owned(), f64::from(u8::from(per_light_lobe)));
             }
             let (m, info) = naga::back::pipeline_constants::process_overrides(&m, &info, None, &constants)
                 .unwrap_or_else(|e| panic!("{name} variant {variant}: overrides: {e}"));

@@ -138,35 +138,70 @@ fn gpu_sphere_approximation_matches_the_core() {
     }
 }
 
-/// Every scene with per-light specular in each per-light mode
-/// (`GpuRenderer::set_specular`, shaders/per_light.wgsl) against the CPU's f64
+/// The default scene with a non-convex (L-shaped) one-sided light that crosses the horizon of
+/// the floor and of the spheres: the general clipping path (`integrate_light`, star terms),
+/// which no light of `scenes/` takes (all are convex).
+fn scene_with_a_non_convex_light() -> Scene {
+    let mut toml = std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.toml"))
+        .unwrap_or_else(|e| panic!("default.toml: {e}"));
+    toml.push_str(
+        "\n[[light]]\nvertices = [[-0.6, -0.3, 0.8], [0.6, -0.3, 0.8], [0.6, 0.1, 0.8], [-0.2, 0.1, 0.8], \
+         [-0.2, 0.9, 0.8], [-0.6, 0.9, 0.8]]\ncolor = [1.0, 0.8, 0.6]\nintensity = 4.0\n",
+    );
+    let scene = Scene::parse(&toml, "non-convex").unwrap_or_else(|e| panic!("{e}"));
+    let light = scene.lights.last().expect("the added light");
+    assert!(
+        !polylight_gpu::gpu_types::is_convex(&light.vertices, light.normal()),
+        "the added light must be non-convex"
+    );
+    scene
+}
+
+/// The fraction of channels whose relative difference (the floor of [`compare`]) exceeds `bound`.
+fn fraction_beyond(a: &HdrImage, b: &HdrImage, bound: f64) -> f64 {
+    let mean: f64 = b.pixels.iter().flatten().map(|&c| f64::from(c)).sum::<f64>() / (3 * b.pixels.len()) as f64;
+    let values = a.pixels.iter().flatten().zip(b.pixels.iter().flatten());
+    let beyond =
+        values.filter(|(x, y)| (f64::from(**x) - f64::from(**y)).abs() > bound * f64::from(y.abs()).max(1e-3 * mean));
+    beyond.count() as f64 / (3 * a.pixels.len()) as f64
+}
+
+/// Every scene, and one with a non-convex light, with per-light specular in each per-light
+/// mode (`GpuRenderer::set_specular`, shaders/per_light.wgsl) against the CPU's f64
 /// `render_cpu_scalar_with(.., mode)` (`polylight::PerLightLobe` per light), by the same method
 /// and tolerances: the shader's direction is the same vector form factor summed in f32, and
-/// the GGX and LTC densities are the core's formulas. A run that ignored the mode fails: the
-/// per-light image of the default scene differs from the table's by more than the p99 bound
-/// (checked below, so the comparison cannot pass by shading the table twice).
+/// the GGX and LTC densities are the core's formulas. A run that ignored the mode, or swapped
+/// two modes, fails: on the default scene the CPU images of any two modes (the table's
+/// included) differ by more than the p99 bound in over 2% of channels (checked first).
 #[test]
 fn gpu_per_light_matches_the_core() {
     let Some(mut gpu) = common::renderer("gpu_per_light_matches_the_core") else { return };
-    for mode in [SpecularMode::PER_LIGHT, SpecularMode::PER_LIGHT_FRESNEL, SpecularMode::PER_LIGHT_LOBE] {
-        gpu.set_specular(mode);
-        for (name, scene) in scenes() {
-            let cpu = render_cpu_scalar_with(&scene, WIDTH, HEIGHT, mode);
-            let g = gpu.render_detailed(&scene, WIDTH, HEIGHT).unwrap_or_else(|e| panic!("{name}: {e}"));
-            compare(&format!("{name} ({mode})"), &gpu, &scene, &cpu.image, &g);
+    let modes = [SpecularMode::PER_LIGHT, SpecularMode::PER_LIGHT_FRESNEL, SpecularMode::PER_LIGHT_LOBE];
+    let scene = Scene::default_scene();
+    let images: Vec<HdrImage> = [SpecularMode::TABLE]
+        .iter()
+        .chain(&modes)
+        .map(|&mode| render_cpu_scalar_with(&scene, WIDTH, HEIGHT, mode).image)
+        .collect();
+    for i in 0..images.len() {
+        for j in 0..i {
+            let fraction = fraction_beyond(&images[i], &images[j], P99_TOLERANCE);
+            assert!(fraction > 0.02, "modes {i} and {j} differ beyond the p99 bound in only {fraction:.4} of channels");
         }
     }
-    let scene = Scene::default_scene();
-    let table = render_cpu_scalar(&scene, WIDTH, HEIGHT).image;
-    let per_light = render_cpu_scalar_with(&scene, WIDTH, HEIGHT, SpecularMode::PER_LIGHT).image;
-    let moved = table
-        .pixels
-        .iter()
-        .flatten()
-        .zip(per_light.pixels.iter().flatten())
-        .filter(|(a, b)| (f64::from(**a) - f64::from(**b)).abs() > P99_TOLERANCE * f64::from(a.abs()).max(1e-3))
-        .count();
-    assert!(moved * 20 > table.pixels.len() * 3, "per-light changes only {moved} channel values of the default scene");
+    let non_convex = scene_with_a_non_convex_light();
+    let lit = fraction_beyond(&render_cpu_scalar_with(&non_convex, WIDTH, HEIGHT, modes[0]).image, &images[1], 0.01);
+    assert!(lit > 0.05, "the non-convex light moves only {lit:.4} of the channels by 1%");
+    let mut all = scenes();
+    all.push(("non-convex light".to_owned(), non_convex));
+    for mode in modes {
+        gpu.set_specular(mode);
+        for (name, scene) in &all {
+            let cpu = render_cpu_scalar_with(scene, WIDTH, HEIGHT, mode);
+            let g = gpu.render_detailed(scene, WIDTH, HEIGHT).unwrap_or_else(|e| panic!("{name}: {e}"));
+            compare(&format!("{name} ({mode})"), &gpu, scene, &cpu.image, &g);
+        }
+    }
 }
 
 /// Compares a GPU render with the CPU's f64 image of the same scene by the method and

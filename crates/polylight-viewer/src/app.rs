@@ -410,7 +410,15 @@ impl App {
             if let Some((_, old)) = self.ltc_image.take() {
                 self.visibility.recycle(old);
             }
-            let render = polylight_render::render_cpu_reusing_with(&scene, w, h, &mut self.visibility, horizon);
+            // Per light (exact clipping only) the f32 kernel has no such mode: the f64 renderer.
+            let per_light =
+                self.session.specular != polylight::SpecularMode::TABLE && horizon == polylight::Horizon::Clip;
+            let render = if per_light {
+                self.visibility.clear();
+                polylight_render::cpu::render_cpu_scalar_with(&scene, w, h, self.session.specular)
+            } else {
+                polylight_render::render_cpu_reusing_with(&scene, w, h, &mut self.visibility, horizon)
+            };
             if gfx.finished.is_some() {
                 self.ltc_upload_pending = true;
             } else {
@@ -420,7 +428,13 @@ impl App {
             self.ltc_frame = None;
             self.ltc_image = Some((self.session.revision, render.image));
             self.ltc_images += 1;
-            self.stats.ltc_on = if self.visibility.reused() { "the CPU (rays reused)" } else { "the CPU" };
+            self.stats.ltc_on = if per_light {
+                "the CPU (f64, per-light specular)"
+            } else if self.visibility.reused() {
+                "the CPU (rays reused)"
+            } else {
+                "the CPU"
+            };
             return Ok(Some(self.ltc_done(key, start)));
         }
         self.stats.ltc_on = "the GPU";
@@ -441,6 +455,7 @@ impl App {
         }
         let frame = self.ltc_frame.as_mut().ok_or_else(|| ViewerError::Start("no frame".into()))?;
         frame.set_horizon(horizon);
+        frame.set_specular(self.session.specular);
         frame.draw().map_err(err)?;
         Ok(Some(self.ltc_done(key, start)))
     }

@@ -17,7 +17,8 @@
 //! - **Modes** (`1`/`2`/`3`): LTC; the progressive Monte Carlo reference of the same view
 //!   ([`reference_worker`], accumulating while the view is still); their difference as
 //!   `polylight compare`'s heat map. Clipping: exact or the sphere approximation of polygon
-//!   lights (`polylight_gpu::GpuFrame::set_horizon`).
+//!   lights (`polylight_gpu::GpuFrame::set_horizon`). Specular: the table's or per light
+//!   (`polylight::SpecularMode`, `GpuFrame::set_specular`; on the CPU path the f64 renderer).
 //! - **Overlay**: ms per frame, the LTC render time and the GPU adapter.
 //! - **Files**: `P` saves the view as a PNG (the same exposure, ACES fit and sRGB as
 //!   `polylight render`), `Ctrl+S` the edited scene as TOML ([`scene_toml`]; shape lights and

@@ -208,6 +208,15 @@ fn view_section(ui: &mut egui::Ui, session: &Session, state: &mut PanelState, ac
         }
     });
     ui.horizontal(|ui| {
+        ui.label("specular:");
+        let modes = [(polylight::SpecularMode::TABLE, "table"), (polylight::SpecularMode::PER_LIGHT, "per light")];
+        for (mode, label) in modes {
+            if ui.selectable_label(session.specular == mode, label).clicked() {
+                actions.push(Action::SetSpecular(mode));
+            }
+        }
+    });
+    ui.horizontal(|ui| {
         ui.label("LTC shaded on:");
         for backend in [LtcBackend::Gpu, LtcBackend::Cpu] {
             if ui.selectable_label(session.backend == backend, backend.name()).clicked() {

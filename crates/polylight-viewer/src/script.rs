@@ -15,6 +15,7 @@
 //! light-vertex 0 0.2 0.9 | light-color 1 0.5 0.2 | light-intensity 8 | two-sided true
 //! roughness 0.3 | metallic 1 | base-color 0.9 0.9 0.9 | exposure -1
 //! mode ltc|reference|difference | clipping exact|sphere | shading gpu|cpu
+//! specular table|per-light     # polygon lights' specular (with exact clipping)
 //! wait-samples 16              # until the reference holds 16 samples per pixel
 //! screenshot out.png | save-scene edited.toml
 //! window-shot win.png          # the next frame as the window shows it, panel included
@@ -245,6 +246,11 @@ fn parse_line(line: &str, steps: &mut Vec<Step>) -> Result<(), String> {
             Some("exact") => Clipping::Exact,
             Some("sphere") => Clipping::Sphere,
             other => return Err(format!("`clipping` needs exact or sphere, got {other:?}")),
+        })),
+        "specular" => act(Action::SetSpecular(match args.first().copied() {
+            Some("table") => polylight::SpecularMode::TABLE,
+            Some("per-light") => polylight::SpecularMode::PER_LIGHT,
+            other => return Err(format!("`specular` needs table or per-light, got {other:?}")),
         })),
         "shading" => act(Action::SetBackend(match args.first().copied() {
             Some("gpu") => LtcBackend::Gpu,

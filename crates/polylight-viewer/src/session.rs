@@ -127,6 +127,8 @@ pub enum Action {
     SetMode(Mode),
     /// The clipping mode.
     SetClipping(Clipping),
+    /// The specular of polygon lights clipped exactly (`polylight::SpecularMode`).
+    SetSpecular(polylight::SpecularMode),
     /// Which processor shades the LTC view.
     SetBackend(LtcBackend),
 }
@@ -168,6 +170,9 @@ pub struct Session {
     pub mode: Mode,
     /// Horizon clipping mode.
     pub clipping: Clipping,
+    /// The specular of polygon lights with exact clipping: the table's (the default) or per
+    /// light (`GpuFrame::set_specular`; the CPU shades it with its f64 renderer, not real time).
+    pub specular: polylight::SpecularMode,
     /// Which processor shades the LTC view.
     pub backend: LtcBackend,
     /// Bumped by every change to what is rendered (camera, scene, exposure excluded), so the
@@ -188,6 +193,7 @@ impl Session {
             selection: None,
             mode: Mode::Ltc,
             clipping: Clipping::Exact,
+            specular: polylight::SpecularMode::TABLE,
             backend: LtcBackend::Gpu,
             revision: 0,
             view_height: 720.0,
@@ -381,6 +387,8 @@ impl Session {
             }
             // A new revision: the LTC image is re-rendered with the other horizon treatment.
             Action::SetClipping(c) => self.clipping = *c,
+            // Likewise, with the other specular.
+            Action::SetSpecular(m) => self.specular = *m,
             // Likewise, by the other renderer.
             Action::SetBackend(b) => self.backend = *b,
         }

@@ -86,6 +86,12 @@ fn invalid_edits_are_refused_and_change_nothing() {
     assert_eq!((s.clipping, s.revision), (Clipping::Sphere, revision + 1), "a clipping change re-renders");
     s.apply(&Action::SetBackend(LtcBackend::Cpu)).unwrap();
     assert_eq!((s.backend, s.revision), (LtcBackend::Cpu, revision + 2), "a backend change re-renders");
+    s.apply(&Action::SetSpecular(polylight::SpecularMode::PER_LIGHT)).unwrap();
+    assert_eq!(
+        (s.specular, s.revision),
+        (polylight::SpecularMode::PER_LIGHT, revision + 3),
+        "a specular change re-renders"
+    );
     assert!(s.apply(&Action::Select(Some(Selection::Light(99)))).is_err());
     s.apply(&Action::Select(Some(Selection::Object(0)))).unwrap();
     assert!(s.apply(&Action::Roughness(1.5)).is_err());

@@ -10,7 +10,7 @@
 //! are failures.
 
 use glam::DVec3;
-use polylight::Horizon;
+use polylight::{Horizon, SpecularMode};
 use polylight_gpu::GpuRenderer;
 use polylight_render::image_out::tonemap_to_srgb8;
 use polylight_render::{Scene, ShapeLight, render_cpu, render_cpu_with};
@@ -133,6 +133,7 @@ fn parent() -> Result<(), Outcome> {
     let shot_cpu = dir.path().join("shot_cpu.png");
     let window = dir.path().join("window.png");
     let shot_sphere = dir.path().join("shot_sphere.png");
+    let shot_per_light = dir.path().join("shot_per_light.png");
     // Light 0's centroid on screen in the initial view: the click must select it (checked
     // below through the intensity the script then sets).
     let default = test_scene();
@@ -148,11 +149,13 @@ fn parent() -> Result<(), Outcome> {
          drag left 200 250 260 240\nscroll 1\nselect-light 2\nlight-sides 5\nselect-object 1\nroughness 0.6\n\
          select-shape-light 0\nmove-light 0.5 -0.2 0.1\nlight-radius 0.15\nframes 1\n\
          mode reference\nframes 2\nmode ltc\nframes 1\nscreenshot {}\nshading cpu\nbench-orbit 3\nframes 1\nscreenshot {}\n\
-         key h\nwindow-shot {}\nclipping sphere\nframes 1\nscreenshot {}\nsave-scene {}\nquit\n",
+         key h\nwindow-shot {}\nclipping sphere\nframes 1\nscreenshot {}\n\
+         clipping exact\nshading gpu\nspecular per-light\nframes 1\nscreenshot {}\nsave-scene {}\nquit\n",
         shot.display(),
         shot_cpu.display(),
         window.display(),
         shot_sphere.display(),
+        shot_per_light.display(),
         saved.display()
     );
     let script_path = dir.path().join("script.txt");
@@ -186,7 +189,7 @@ fn parent() -> Result<(), Outcome> {
     if !status.success() {
         return Err(fail(format!("the viewer exited with {status}")));
     }
-    check(&gpu, (&shot, &shot_cpu, &window, &shot_sphere), &saved, &default)
+    check(&gpu, (&shot, &shot_cpu, &window, &shot_sphere, &shot_per_light), &saved, &default)
 }
 
 fn load_png(path: &PathBuf) -> Result<(u32, u32, Vec<u8>), Outcome> {
@@ -202,7 +205,7 @@ fn steps(got: &[u8], want: &[u8]) -> (u8, usize) {
 
 fn check(
     gpu: &GpuRenderer,
-    (shot, shot_cpu, window, shot_sphere): (&PathBuf, &PathBuf, &PathBuf, &PathBuf),
+    (shot, shot_cpu, window, shot_sphere, shot_per_light): (&PathBuf, &PathBuf, &PathBuf, &PathBuf, &PathBuf),
     saved: &Path,
     default: &Scene,
 ) -> Result<(), Outcome> {
@@ -274,6 +277,20 @@ fn check(
     }
     if want_sphere != want_cpu && got_sphere == got_cpu {
         return Err(fail("the sphere-mode screenshot is the exact one: the clipping switch did not re-render"));
+    }
+    // Per-light specular on the GPU: the headless renderer's image in that mode, not the table's.
+    let (pw, ph, got_per_light) = load_png(shot_per_light)?;
+    let per_light =
+        gpu.clone().with_specular(SpecularMode::PER_LIGHT).render(&edited, pw, ph).map_err(|e| fail(e.to_string()))?;
+    let want_per_light = tonemap_to_srgb8(&per_light, edited.camera.exposure_ev);
+    let (max, bad) = steps(&got_per_light, &want_per_light);
+    if (pw, ph) != SIZE || max > 1 {
+        return Err(fail(format!(
+            "the per-light screenshot ({pw}x{ph}) differs from the headless per-light render by up to {max} steps ({bad} channels > 1)"
+        )));
+    }
+    if want_per_light == want || got_per_light == got {
+        return Err(fail("the per-light screenshot is the table's: the specular switch did not re-render"));
     }
     // Where the two renderers' bytes differ, so must the two screenshots (not a stale frame).
     if want_cpu != want && got_cpu == got {
