@@ -1,6 +1,7 @@
 //! CPU-GPU parity: the default scene and every scene in the repository's `scenes/` folder
 //! (shapes.toml: one light of every shape), rendered small by both renderers and compared per
-//! pixel, with exact clipping and with the sphere approximation. Skips without a GPU adapter
+//! pixel, with exact clipping and with the sphere approximation, plus a scene with non-convex
+//! lights for the general clipping path, in every specular mode. Skips without a GPU adapter
 //! (fails instead with `POLYLIGHT_REQUIRE_GPU=1`).
 
 mod common;
@@ -100,7 +101,9 @@ fn on_boundary(ids: &[u32], i: usize) -> bool {
 fn gpu_matches_cpu_on_every_scene() {
     let Some(gpu) = common::renderer("gpu_matches_cpu_on_every_scene") else { return };
     eprintln!("adapter {} ({:?}), table {:?}", gpu.adapter_name(), gpu.backend(), gpu.table_format());
-    for (name, scene) in scenes() {
+    let mut all = scenes();
+    all.push(("non-convex lights".to_owned(), scene_with_non_convex_lights()));
+    for (name, scene) in all {
         let cpu = render_cpu_scalar(&scene, WIDTH, HEIGHT);
         let g = gpu.render_detailed(&scene, WIDTH, HEIGHT).unwrap_or_else(|e| panic!("{name}: {e}"));
         compare(&name, &gpu, &scene, &cpu.image, &g);
@@ -138,22 +141,29 @@ fn gpu_sphere_approximation_matches_the_core() {
     }
 }
 
-/// The default scene with a non-convex (L-shaped) one-sided light that crosses the horizon of
-/// the floor and of the spheres: the general clipping path (`integrate_light`, star terms),
-/// which no light of `scenes/` takes (all are convex).
-fn scene_with_a_non_convex_light() -> Scene {
+/// The default scene with two non-convex lights: the general clipping path (`integrate_light`,
+/// star terms), which no light of `scenes/` takes (all are convex). A one-sided L behind the
+/// spheres crosses their horizons and the floor's. A two-sided U through the floor between the
+/// camera and the objects lights the floor from the viewer's side, where M^-1 takes the
+/// horizon-clipped contour below z = 0 again, so the second clip's closing terms carry most of
+/// its light (measured on llvmpipe: without them the p99 error is 5.4e-3, the maximum 0.19).
+fn scene_with_non_convex_lights() -> Scene {
     let mut toml = std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.toml"))
         .unwrap_or_else(|e| panic!("default.toml: {e}"));
     toml.push_str(
         "\n[[light]]\nvertices = [[-0.6, -0.3, 0.8], [0.6, -0.3, 0.8], [0.6, 0.1, 0.8], [-0.2, 0.1, 0.8], \
-         [-0.2, 0.9, 0.8], [-0.6, 0.9, 0.8]]\ncolor = [1.0, 0.8, 0.6]\nintensity = 4.0\n",
+         [-0.2, 0.9, 0.8], [-0.6, 0.9, 0.8]]\ncolor = [1.0, 0.8, 0.6]\nintensity = 4.0\n\
+         \n[[light]]\nvertices = [[-2.8, -0.3, 2.5], [-1.2, -0.3, 2.5], [-1.2, 1.0, 2.5], [-1.7, 1.0, 2.5], \
+         [-1.7, 0.3, 2.5], [-2.3, 0.3, 2.5], [-2.3, 1.0, 2.5], [-2.8, 1.0, 2.5]]\ncolor = [0.6, 0.8, 1.0]\n\
+         intensity = 4.0\ntwo_sided = true\n",
     );
     let scene = Scene::parse(&toml, "non-convex").unwrap_or_else(|e| panic!("{e}"));
-    let light = scene.lights.last().expect("the added light");
-    assert!(
-        !polylight_gpu::gpu_types::is_convex(&light.vertices, light.normal()),
-        "the added light must be non-convex"
-    );
+    for light in &scene.lights[scene.lights.len() - 2..] {
+        assert!(
+            !polylight_gpu::gpu_types::is_convex(&light.vertices, light.normal()),
+            "the added lights must be non-convex"
+        );
+    }
     scene
 }
 
@@ -166,7 +176,7 @@ fn fraction_beyond(a: &HdrImage, b: &HdrImage, bound: f64) -> f64 {
     beyond.count() as f64 / (3 * a.pixels.len()) as f64
 }
 
-/// Every scene, and one with a non-convex light, with per-light specular in each per-light
+/// Every scene, and one with non-convex lights, with per-light specular in each per-light
 /// mode (`GpuRenderer::set_specular`, shaders/per_light.wgsl) against the CPU's f64
 /// `render_cpu_scalar_with(.., mode)` (`polylight::PerLightLobe` per light), by the same method
 /// and tolerances: the shader's direction is the same vector form factor summed in f32, and
@@ -189,11 +199,11 @@ fn gpu_per_light_matches_the_core() {
             assert!(fraction > 0.02, "modes {i} and {j} differ beyond the p99 bound in only {fraction:.4} of channels");
         }
     }
-    let non_convex = scene_with_a_non_convex_light();
+    let non_convex = scene_with_non_convex_lights();
     let lit = fraction_beyond(&render_cpu_scalar_with(&non_convex, WIDTH, HEIGHT, modes[0]).image, &images[1], 0.01);
-    assert!(lit > 0.05, "the non-convex light moves only {lit:.4} of the channels by 1%");
+    assert!(lit > 0.05, "the non-convex lights move only {lit:.4} of the channels by 1%");
     let mut all = scenes();
-    all.push(("non-convex light".to_owned(), non_convex));
+    all.push(("non-convex lights".to_owned(), non_convex));
     for mode in modes {
         gpu.set_specular(mode);
         for (name, scene) in &all {
