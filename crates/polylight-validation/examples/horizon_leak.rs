@@ -6,7 +6,7 @@
 //! (the test `horizon_leak` uses 360 configs, its thorough run 3600; seed 1).
 
 use polylight::LtcTable;
-use polylight_validation::{generate_leak_configs, load_published_table, published_table_path, run_leak};
+use polylight_validation::{generate_leak_configs, run_leak, shipped_and_published_tables};
 use std::path::Path;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -15,13 +15,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         return Err("usage: horizon_leak CONFIGS [TABLE.pltc ...]".into());
     };
     let configs = generate_leak_configs(count.parse().map_err(|e| format!("CONFIGS {count:?}: {e}"))?, 1);
-    let mut tables = vec![("shipped table".to_owned(), LtcTable::ggx().clone())];
-    match published_table_path() {
-        Some(path) => tables.push(("published table".to_owned(), load_published_table(&path)?)),
-        None => eprintln!(
-            "SKIPPED (published table): ../shared/reference is absent and POLYLIGHT_PUBLISHED_TABLE is not set"
-        ),
-    }
+    let mut tables = shipped_and_published_tables()?;
     for file in files {
         tables.push((file.clone(), LtcTable::read(Path::new(file))?));
     }

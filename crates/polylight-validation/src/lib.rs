@@ -25,4 +25,4 @@ pub use accuracy::{
 };
 pub use configs::{Config, Placement, generate_configs};
 pub use horizon_leak::{LeakConfig, LeakReport, Treatment, generate_leak_configs, run_leak};
-pub use published::{PublishedTableError, load_published_table, published_table_path};
+pub use published::{PublishedTableError, load_published_table, published_table_path, shipped_and_published_tables};

@@ -72,6 +72,20 @@ pub fn published_table_path() -> Option<PathBuf> {
     default.is_file().then_some(default)
 }
 
+/// The shipped GGX table, then the published one where [`published_table_path`] finds it
+/// (otherwise a `SKIPPED` line on stderr says why it is missing), labelled for reports.
+pub fn shipped_and_published_tables() -> Result<Vec<(String, LtcTable)>, PublishedTableError> {
+    let mut tables = vec![("shipped table".to_owned(), LtcTable::ggx().clone())];
+    match published_table_path() {
+        Some(path) => tables.push(("published table".to_owned(), load_published_table(&path)?)),
+        None => eprintln!(
+            "SKIPPED (published half): the published LTC table is not available (no \
+             ../shared/reference/{PUBLISHED_TABLE_FILE} beside the workspace, and {PUBLISHED_TABLE_ENV} is not set)"
+        ),
+    }
+    Ok(tables)
+}
+
 /// Loads the published table from `path` into an [`LtcTable`] whose provenance names the file
 /// and the JSON's `source` field.
 pub fn load_published_table(path: &Path) -> Result<LtcTable, PublishedTableError> {

@@ -10,7 +10,7 @@
 
 use polylight::LtcTable;
 use polylight_validation::horizon_leak::LeakReport;
-use polylight_validation::{generate_leak_configs, load_published_table, published_table_path, run_leak};
+use polylight_validation::{generate_leak_configs, run_leak, shipped_and_published_tables};
 
 /// Default set: 40 configs per (alpha, view) bucket, half entirely below, half straddling.
 const CONFIGS: usize = 360;
@@ -19,17 +19,7 @@ const THOROUGH_CONFIGS: usize = 3600;
 const SEED: u64 = 1;
 
 fn tables() -> Vec<(String, LtcTable)> {
-    let mut tables = vec![("shipped table".to_string(), LtcTable::ggx().clone())];
-    match published_table_path() {
-        Some(path) => {
-            tables.push(("published table".into(), load_published_table(&path).unwrap_or_else(|e| panic!("{e}"))))
-        }
-        None => eprintln!(
-            "SKIPPED (published half): the published LTC table is not available (no \
-             ../shared/reference/ltc_ggx_heitz2016.json beside the workspace, and POLYLIGHT_PUBLISHED_TABLE is not set)"
-        ),
-    }
-    tables
+    shipped_and_published_tables().unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn check(report: &LeakReport) {
