@@ -6,7 +6,7 @@ mod shape;
 use crate::textured::{self, Channels, TextureCache};
 use anyhow::{Context, Result};
 use glam::DVec3;
-use polylight::{FrameError, Fresnel, LobeShape, LtcTable, Polygon, ShadingFrame, Sides, SpecularMode};
+use polylight::{FrameError, Fresnel, LobeShape, LtcTable, Polygon, ShadingFrame, ShadingOptions, Sides, SpecularMode};
 use polylight_reference::ReferenceError;
 use polylight_reference::TexturedError;
 use query::Query;
@@ -128,17 +128,15 @@ impl EvalArgs {
 }
 
 pub fn run(args: &EvalArgs) -> Result<ExitCode> {
-    let loaded;
-    let table = match &args.table {
-        Some(path) => {
-            loaded =
-                LtcTable::read(path).with_context(|| format!("--table {}: cannot use this table", path.display()))?;
-            &loaded
-        }
-        None => LtcTable::ggx(),
-    };
+    let mut shading = ShadingOptions::default();
+    if let Some(path) = &args.table {
+        let table =
+            LtcTable::read(path).with_context(|| format!("--table {}: cannot use this table", path.display()))?;
+        shading = shading.with_table(table).with_context(|| format!("--table {}", path.display()))?;
+    }
+    let shading = shading.with_specular(args.mode()).context("--fresnel/--lobe per-light with --table")?;
     let reference = args.reference.then_some(ReferenceSettings { samples: args.samples, seed: args.seed });
-    let evaluator = Evaluator { table, reference, mode: args.mode(), textures: TextureCache::default() };
+    let evaluator = Evaluator { shading, reference, textures: TextureCache::default() };
 
     let mut input = io::stdin().lock();
     let mut output = BufWriter::with_capacity(1 << 16, io::stdout().lock());
@@ -178,10 +176,10 @@ struct ReferenceSettings {
     seed: u64,
 }
 
-struct Evaluator<'t> {
-    table: &'t LtcTable,
+struct Evaluator {
+    /// The table and specular mode (the horizon is always clipped here).
+    shading: ShadingOptions,
     reference: Option<ReferenceSettings>,
-    mode: SpecularMode,
     textures: TextureCache,
 }
 
@@ -221,7 +219,7 @@ struct Failure<'a> {
     error: &'a str,
 }
 
-impl Evaluator<'_> {
+impl Evaluator {
     /// The answer to input line `number` (1-based), None for a blank line. Total: a panic in
     /// the libraries becomes an error line rather than taking the other lines down with it.
     fn answer(&self, number: u64, bytes: &[u8]) -> Option<Answer> {
@@ -270,14 +268,14 @@ impl Evaluator<'_> {
             FrameError::Normal(_) => format!("field `normal`: {e}"),
             FrameError::View(_) | FrameError::BelowHorizon { .. } => format!("field `view`: {e}"),
         })?;
-        let flags = match (self.mode.fresnel, self.mode.lobe) {
+        let flags = match (self.shading.specular().fresnel, self.shading.specular().lobe) {
             (Fresnel::PerLight, LobeShape::PerLight) => "--fresnel per-light and --lobe per-light shade",
             (Fresnel::PerLight, _) => "--fresnel per-light shades",
             _ => "--lobe per-light shades",
         };
         let per_light_only = |what: &str| format!("{flags} polygon lights only, not {what}");
         if let Some(shape) = &query.shape {
-            if self.mode != SpecularMode::TABLE {
+            if self.shading.specular() != SpecularMode::TABLE {
                 return Err(format!("field `shape`: {}", per_light_only("shapes")));
             }
             return self.shape(number, query, shape, &frame);
@@ -291,12 +289,20 @@ impl Evaluator<'_> {
         let sides = if query.two_sided { Sides::Two } else { Sides::One };
         let view = frame.local_view();
         if let Some(path) = &query.texture {
-            if self.mode != SpecularMode::TABLE {
+            if self.shading.specular() != SpecularMode::TABLE {
                 return Err(format!("field `texture`: {}", per_light_only("textured lights")));
             }
             return self.textured(number, query, path, polygon, local, sides, view);
         }
-        let specular = polylight::specular_with(self.table, alpha, query.f0, view, &polygon, sides, self.mode);
+        let specular = polylight::specular_with(
+            self.shading.table(),
+            alpha,
+            query.f0,
+            view,
+            &polygon,
+            sides,
+            self.shading.specular(),
+        );
         let diffuse = polylight::polygon::form_factor(&polygon, sides);
         let reference = match self.reference {
             None => None,
@@ -338,7 +344,7 @@ impl Evaluator<'_> {
         view: DVec3,
     ) -> Result<Numbers, String> {
         let texture = self.textures.get(path)?;
-        let shading = textured::shade(self.table, &texture, query.alpha, query.f0, view, polygon, sides)?;
+        let shading = textured::shade(self.shading.table(), &texture, query.alpha, query.f0, view, polygon, sides)?;
         let reference = match self.reference {
             None => None,
             Some(settings) => {

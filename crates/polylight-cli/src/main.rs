@@ -8,6 +8,7 @@ mod fit;
 mod prefilter;
 mod reference;
 mod render;
+mod shading_args;
 mod table_out;
 mod textured;
 mod view;

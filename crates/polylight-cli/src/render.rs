@@ -1,10 +1,10 @@
 //! `polylight render`: render a scene to EXR or PNG.
 
+use crate::shading_args::ShadingArgs;
 use anyhow::{Context, Result};
-use polylight::{Horizon, SpecularMode};
+use polylight::SpecularMode;
 use polylight_gpu::{GpuError, GpuRenderer};
-use polylight_render::cpu::render_cpu_scalar_with;
-use polylight_render::{HdrImage, ImageFormat, Scene, render_cpu_with, write_image};
+use polylight_render::{HdrImage, ImageFormat, Scene, render_cpu, write_image};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -17,37 +17,6 @@ pub enum Backend {
     Gpu,
     /// The CPU ray caster with LTC shading.
     Cpu,
-}
-
-/// How polygon lights meet the surface's horizon (`polylight::Horizon`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
-pub enum HorizonArg {
-    /// Clip each light to the horizon (exact).
-    #[default]
-    Clip,
-    /// The sphere approximation: no clipping, the unclipped vector form factor through the
-    /// horizon-clipped cap (Heitz and Hill 2017).
-    Sphere,
-}
-
-impl From<HorizonArg> for Horizon {
-    fn from(h: HorizonArg) -> Self {
-        match h {
-            HorizonArg::Clip => Horizon::Clip,
-            HorizonArg::Sphere => Horizon::SphereApproximation,
-        }
-    }
-}
-
-/// How the specular of polygon lights is shaded (`polylight::SpecularMode`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
-pub enum SpecularArg {
-    /// The table alone (split Fresnel, the LTC's lobe): real time, what engines do.
-    #[default]
-    Table,
-    /// Schlick weight and lobe at each light (`SpecularMode::PER_LIGHT`): more accurate; on
-    /// the GPU (per_light.wgsl) or the CPU's f64 renderer, exact horizon clipping.
-    PerLight,
 }
 
 /// Arguments of `polylight render`.
@@ -68,13 +37,9 @@ pub struct RenderArgs {
     /// Image height in pixels.
     #[arg(long, default_value_t = 720, value_parser = clap::value_parser!(u32).range(1..=16384))]
     height: u32,
-    /// Horizon treatment of polygon lights (both renderers; shape lights keep their own).
-    #[arg(long, value_enum, default_value_t = HorizonArg::Clip)]
-    horizon: HorizonArg,
-    /// Specular of polygon lights: `table` or `per-light` (with --horizon clip; on the CPU
-    /// it takes the f64 renderer, not the real-time kernel).
-    #[arg(long, value_enum, default_value_t = SpecularArg::Table)]
-    specular: SpecularArg,
+    /// The table, horizon treatment and specular mode.
+    #[command(flatten)]
+    shading: ShadingArgs,
 }
 
 impl RenderArgs {
@@ -87,8 +52,7 @@ impl RenderArgs {
             backend: None,
             width: 1280,
             height: 720,
-            horizon: HorizonArg::Clip,
-            specular: SpecularArg::Table,
+            shading: ShadingArgs::default(),
         }
     }
 }
@@ -96,16 +60,7 @@ impl RenderArgs {
 pub fn run(args: &RenderArgs) -> Result<ExitCode> {
     // Refuse a bad extension before spending time on the render.
     ImageFormat::from_path(&args.out)?;
-    let horizon = Horizon::from(args.horizon);
-    let specular = match args.specular {
-        SpecularArg::Table => SpecularMode::TABLE,
-        SpecularArg::PerLight => SpecularMode::PER_LIGHT,
-    };
-    // Refused before the scene is read: the sphere approximation has no per-light form.
-    anyhow::ensure!(
-        specular == SpecularMode::TABLE || horizon == Horizon::Clip,
-        "--specular per-light needs --horizon clip (exact clipping)"
-    );
+    let shading = args.shading.options()?;
     let scene = match &args.scene {
         Some(path) => Scene::load(path)?,
         None => Scene::default_scene(),
@@ -126,7 +81,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
         },
     };
     let start = Instant::now();
-    let gpu = gpu.map(|g| g.with_horizon(horizon).with_specular(specular));
+    let gpu = gpu.map(|g| g.with_shading(&shading));
     let (image, non_finite_pixels, device) = match &gpu {
         Some(gpu) => {
             eprintln!("polylight: rendering on the GPU ({}, {:?})", gpu.adapter_name(), gpu.backend());
@@ -135,13 +90,11 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode> {
                 .with_context(|| format!("rendering {} on the GPU", scene_name(args)))?;
             (render.image, render.non_finite_pixels, "the GPU")
         }
-        None if specular != SpecularMode::TABLE => {
-            let render = render_cpu_scalar_with(&scene, args.width, args.height, specular);
-            (render.image, render.non_finite_pixels, "the CPU (f64, per-light specular)")
-        }
         None => {
-            let render = render_cpu_with(&scene, args.width, args.height, horizon);
-            (render.image, render.non_finite_pixels, "the CPU")
+            let render = render_cpu(&scene, args.width, args.height, &shading);
+            let device =
+                if shading.specular() == SpecularMode::TABLE { "the CPU" } else { "the CPU (f64, per-light specular)" };
+            (render.image, render.non_finite_pixels, device)
         }
     };
     report(args, &scene, device, start.elapsed(), non_finite_pixels);

@@ -1,5 +1,6 @@
 //! `polylight view`: the interactive real-time viewer (`polylight_viewer`).
 
+use crate::shading_args::ShadingArgs;
 use anyhow::{Context, Result};
 use polylight_render::Scene;
 use polylight_viewer::session::LtcBackend;
@@ -34,6 +35,9 @@ pub struct ViewArgs {
     /// the GPU otherwise; the panel switches it too.
     #[arg(long, value_enum, default_value_t = Shading::Auto)]
     shading: Shading,
+    /// The table, and the horizon treatment and specular mode the viewer starts in.
+    #[command(flatten)]
+    shading_options: ShadingArgs,
 }
 
 /// `--shading`.
@@ -45,12 +49,15 @@ enum Shading {
 }
 
 pub fn run(args: &ViewArgs) -> Result<ExitCode> {
+    // Flags are checked before the scene is read or a window opens.
+    let shading = args.shading_options.options()?;
     let scene = match &args.scene {
         Some(path) => Scene::load(path)?,
         None => Scene::default_scene(),
     };
     let mut options = ViewerOptions::new(scene);
     options.size = (args.width, args.height);
+    options.shading = shading;
     if let Some(path) = &args.script {
         let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
         options.script = Some(script::parse(&text, &path.display().to_string())?);

@@ -101,13 +101,13 @@ fn no_arguments_renders_the_default_scene() {
     assert_eq!((image.width(), image.height()), (1280, 720));
 }
 
-/// `--horizon sphere` renders the sphere approximation (the CPU's `render_cpu_with`, bit for
+/// `--horizon sphere` renders the sphere approximation (the CPU's `render_cpu`, bit for
 /// bit through the f32 EXR), `--horizon clip` the exact image, and the two differ.
 #[test]
 fn horizon_option_picks_the_treatment_on_the_cpu() {
     use polylight::Horizon;
     use polylight_render::image_in::read_linear_image;
-    use polylight_render::{Scene, render_cpu_with};
+    use polylight_render::{Scene, render_cpu};
     let dir = TempDir::new("horizon");
     let mut images = Vec::new();
     for (arg, horizon) in [("clip", Horizon::Clip), ("sphere", Horizon::SphereApproximation)] {
@@ -116,7 +116,9 @@ fn horizon_option_picks_the_treatment_on_the_cpu() {
         let out = render(&[&args[..], &["--out", file.to_str().unwrap()]].concat(), dir.dir());
         assert!(out.status.success(), "{arg}: {}", stderr(&out));
         let got = read_linear_image(&file).unwrap_or_else(|e| panic!("{e}"));
-        let want = render_cpu_with(&Scene::default_scene(), 64, 36, horizon).image;
+        let want =
+            render_cpu(&Scene::default_scene(), 64, 36, &polylight::ShadingOptions::default().with_horizon(horizon))
+                .image;
         let want: Vec<[f64; 3]> = want.pixels.iter().map(|p| p.map(f64::from)).collect();
         assert_eq!(got.rgb, want, "--horizon {arg}");
         images.push(got.rgb);
@@ -181,10 +183,16 @@ fn horizon_option_reaches_the_gpu() {
 fn specular_option_renders_per_light_on_the_cpu() {
     use polylight::SpecularMode;
     use polylight_render::Scene;
-    use polylight_render::cpu::render_cpu_scalar_with;
+    use polylight_render::cpu::render_cpu_f64;
     use polylight_render::image_in::read_linear_image;
     let dir = TempDir::new("specular");
-    let want = render_cpu_scalar_with(&Scene::default_scene(), 64, 36, SpecularMode::PER_LIGHT).image;
+    let want = render_cpu_f64(
+        &Scene::default_scene(),
+        64,
+        36,
+        &polylight::ShadingOptions::default().with_specular(SpecularMode::PER_LIGHT).unwrap(),
+    )
+    .image;
     let want: Vec<[f64; 3]> = want.pixels.iter().map(|p| p.map(f64::from)).collect();
     let file = dir.path("per_light.exr");
     let args = ["--backend", "cpu", "--width", "64", "--height", "36", "--specular", "per-light", "--out"];
@@ -193,7 +201,13 @@ fn specular_option_renders_per_light_on_the_cpu() {
     assert!(stderr(&out).contains("on the CPU (f64, per-light specular)"), "{}", stderr(&out));
     assert_eq!(read_linear_image(&file).unwrap_or_else(|e| panic!("{e}")).rgb, want);
     // The same f64 renderer with the table alone: per light must change the image visibly.
-    let table = render_cpu_scalar_with(&Scene::default_scene(), 64, 36, SpecularMode::TABLE).image;
+    let table = render_cpu_f64(
+        &Scene::default_scene(),
+        64,
+        36,
+        &polylight::ShadingOptions::default().with_specular(SpecularMode::TABLE).unwrap(),
+    )
+    .image;
     let (mut changed, mut lit) = (0, 0);
     for (t, p) in table.pixels.iter().zip(&want) {
         for c in 0..3 {

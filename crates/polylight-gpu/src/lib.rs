@@ -35,35 +35,36 @@
 //!
 //! **Shape lights** (`shaders/{line,ellipse,horizon,shapes,shape_lights}.wgsl`): tubes, disks,
 //! ellipses and spheres (`Scene::shape_lights`) in their own buffer, sorted by kind (one loop
-//! per kind, no branch on the kind inside: llvmpipe runs both sides of a branch in a loop, and
-//! a dispatch made every shape light cost all three kinds; sorted, each costs 0.6-1.3x a
-//! quad's CPU time, `examples/pass_timing.rs`), moved to each shading point's frame and
+//! per kind, no branch on the kind inside: llvmpipe runs both sides of a branch in a loop, so
+//! a dispatch on the kind would make every shape light cost all kinds; `examples/pass_timing.rs`
+//! times each kind, figures in `docs/performance.md`), moved to each shading point's frame and
 //! integrated as `polylight::shape::Shape::integrate` does (Heitz and Hill 2017: the line
 //! integral times the diameter plus end disks; the transformed ellipse's vector form factor
 //! through the horizon-clipped sphere; a sphere as its facing disk), in f32 with
 //! accurate `atan`/`acos` polynomials and a trigonometry-free Jacobi rotation where WGSL's
 //! intrinsics lost precision (`tests/shape_functions.rs` bounds the error against the f64 core).
-//! The horizon-clipped sphere integral is the closed form, not the 64x64 `SphereTable`: on
-//! llvmpipe both cost the same (15 ns an evaluation), the table is off by up to 2e-2.
+//! The horizon-clipped sphere integral is the closed form, not the 64x64 `SphereTable`: it is
+//! exact where the table interpolates, and no slower on llvmpipe (`examples/pass_timing.rs`;
+//! figures in `docs/performance.md` and `docs/accuracy.md`).
 //!
-//! **Horizon** ([`GpuRenderer::set_horizon`], [`GpuFrame::set_horizon`]): polygon lights are
+//! **Horizon** ([`GpuRenderer::set_shading`], [`GpuFrame::set_horizon`]): polygon lights are
 //! clipped exactly (`polylight::Horizon::Clip`, the default) or shaded by the sphere
 //! approximation (`Horizon::SphereApproximation`, `shaders/sphere_approximation.wgsl`: the
 //! unclipped transformed polygon's vector form factor through the same closed form), a uniform
 //! flag, so switching needs no new pipeline.
 //!
-//! **Specular** ([`GpuRenderer::set_specular`], [`GpuFrame::set_specular`]): the table's split
+//! **Specular** ([`GpuRenderer::set_shading`], [`GpuFrame::set_specular`]): the table's split
 //! (`polylight::SpecularMode::TABLE`, the default) or per light (`shaders/per_light.wgsl`,
 //! `polylight::per_light` in f32): the clipped paths sum the specular contour as a vector form
 //! factor `F` (its z is the integral), and `L = M F` gives each light's Schlick weight and the
 //! GGX lobe's ratio to the LTC there, blended by the light's share of the lobe. Pipeline
 //! overrides (`SHADE_PER_LIGHT_FRESNEL`, `SHADE_PER_LIGHT_LOBE`) compile it in; in the table
-//! mode the sums' x and y are dead code, which the driver's compiler drops, and every result
-//! is computed by the same operations as before. Shape lights and textured quads keep the
-//! table's specular (as the CPU's `shade_point_in` does), and so does the sphere
+//! mode the sums' x and y are dead code, which the driver's compiler drops, so the table mode
+//! computes every result by the same operations as without the overrides. Shape lights and
+//! textured quads keep the table's specular (as the CPU's `shade_point` does), and so does the sphere
 //! approximation, which has no per-light form (the CLI refuses the combination).
 //! `tests/parity.rs` checks every scene, and a non-convex light, against the f64
-//! `render_cpu_scalar_with` with the clipped path's tolerances.
+//! `render_cpu_f64` with the clipped path's tolerances.
 //!
 //! A [`GpuFrame`] ([`GpuRenderer::prepare`]) keeps a scene's buffers and targets:
 //! [`GpuFrame::update`] moves the camera and lights by buffer writes, and

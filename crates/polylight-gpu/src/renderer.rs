@@ -5,7 +5,7 @@ use crate::frame::{GpuFrame, GpuRender};
 use crate::gpu_types::{FrameUniform, Vertex, horizon_code};
 use crate::shaders::{SHADE_OVERRIDES, SHADE_WGSL, VISIBILITY_WGSL};
 use crate::table::{TableFormat, table_bytes};
-use polylight::{Fresnel, Horizon, LobeShape, LtcTable, SpecularMode};
+use polylight::{Fresnel, Horizon, LobeShape, LtcTable, ShadingOptions, SpecularMode};
 use polylight_render::{HdrImage, Scene};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -35,10 +35,9 @@ pub struct GpuRenderer {
     pub(crate) visibility_layout: wgpu::BindGroupLayout,
     pub(crate) shade_layout: wgpu::BindGroupLayout,
     pub(crate) max_texture_side: u32,
-    /// How polygon lights meet the horizon in frames prepared from now on.
-    horizon: Horizon,
-    /// How polygon lights' specular is shaded in frames prepared from now on.
-    specular: SpecularMode,
+    /// The table (uploaded as `table_view`), horizon treatment and specular mode of frames
+    /// prepared from now on.
+    shading: ShadingOptions,
 }
 
 impl GpuRenderer {
@@ -87,7 +86,7 @@ impl GpuRenderer {
 
     /// A renderer on an existing device (e.g. a window's, so that frames can be presented
     /// without a copy through the host): checks the render-target formats on `adapter`,
-    /// compiles both pipelines and uploads the shipped table, in f32 if the device was
+    /// compiles both pipelines and uploads the shipped table ([`Self::set_shading`] takes another), in f32 if the device was
     /// created with `FLOAT32_FILTERABLE` ([`Self::required_features`]), else in f16.
     pub fn from_device(adapter: &wgpu::Adapter, device: wgpu::Device, queue: wgpu::Queue) -> Result<Self, GpuError> {
         let info = adapter.get_info();
@@ -105,7 +104,8 @@ impl GpuRenderer {
         }
         let table_format = TableFormat::for_features(device.features());
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let (table_view, sampler) = upload_table(&device, &queue, LtcTable::ggx(), table_format);
+        let shading = ShadingOptions::default();
+        let (table_view, sampler) = upload_table(&device, &queue, shading.table(), table_format);
         let (visibility_layout, visibility_pipeline) = visibility_pipeline(&device);
         let (shade_layout, shade_pipeline_layout, shade_module) = shade_layout(&device);
         let plain = ShadeVariant::default();
@@ -128,8 +128,7 @@ impl GpuRenderer {
             visibility_layout,
             shade_layout,
             max_texture_side,
-            horizon: Horizon::Clip,
-            specular: SpecularMode::TABLE,
+            shading,
         })
     }
 
@@ -163,53 +162,55 @@ impl GpuRenderer {
         &self.queue
     }
 
-    /// How polygon lights meet the horizon: [`Horizon::Clip`] (exact, the default: clip to the
-    /// true horizon, transform, clip again) or [`Horizon::SphereApproximation`] (the unclipped
-    /// transformed polygon's vector form factor through the clipped-cap closed form, as
-    /// `polylight::SpecularLobe::integrate_with` computes it). Applies to frames prepared after
-    /// the call; [`GpuFrame::set_horizon`] changes a prepared frame. Shape lights always use
-    /// their own horizon handling (`polylight::shape`).
-    pub fn set_horizon(&mut self, horizon: Horizon) {
-        self.horizon = horizon;
+    /// Shades frames prepared after the call as `options` say (see [`ShadingOptions`]): its
+    /// table (uploaded now, when it is not the one already on the device), its horizon
+    /// treatment and its specular mode.
+    ///
+    /// - Horizon: [`Horizon::Clip`] (exact: clip to the true horizon, transform, clip again) or
+    ///   [`Horizon::SphereApproximation`] (the unclipped transformed polygon's vector form factor
+    ///   through the clipped-cap closed form, as `polylight::SpecularLobe::integrate_with`
+    ///   computes it). Shape lights always use their own horizon handling (`polylight::shape`).
+    /// - Specular: [`SpecularMode::TABLE`] (the table's Fresnel split and LTC, as engines reading
+    ///   the tables do) or the per-light modes of `polylight::per_light` (`shaders/per_light.wgsl`:
+    ///   the Schlick weight and the lobe's shape at each light's direction; more accurate, a few
+    ///   more operations per light). Shape lights and textured quads keep the table's specular
+    ///   in every mode, as `polylight_render::shade_point` does, and so does the sphere
+    ///   approximation (it has no per-light form).
+    ///
+    /// [`GpuFrame::set_horizon`] and [`GpuFrame::set_specular`] change a prepared frame; its
+    /// table stays the one it was prepared with.
+    pub fn set_shading(&mut self, options: &ShadingOptions) {
+        if options.table() != self.shading.table() {
+            let (view, sampler) = upload_table(&self.device, &self.queue, options.table(), self.table_format);
+            self.table_view = view;
+            self.sampler = sampler;
+        }
+        self.shading = options.clone();
     }
 
-    /// [`Self::set_horizon`] by value.
+    /// [`Self::set_shading`] by value.
     #[must_use]
-    pub fn with_horizon(mut self, horizon: Horizon) -> Self {
-        self.horizon = horizon;
+    pub fn with_shading(mut self, options: &ShadingOptions) -> Self {
+        self.set_shading(options);
         self
+    }
+
+    /// How newly prepared frames are shaded.
+    #[must_use]
+    pub fn shading(&self) -> &ShadingOptions {
+        &self.shading
     }
 
     /// The horizon treatment of polygon lights for newly prepared frames.
     #[must_use]
     pub fn horizon(&self) -> Horizon {
-        self.horizon
-    }
-
-    /// How the specular of polygon lights clipped exactly is shaded: [`SpecularMode::TABLE`]
-    /// (the default: the table's Fresnel split and LTC, as engines reading the tables do) or
-    /// the per-light modes of `polylight::per_light` (`shaders/per_light.wgsl`: the Schlick
-    /// weight and the lobe's shape at each light's direction; more accurate, a few more
-    /// operations per light). Shape lights and textured quads keep the table's specular in
-    /// every mode, as `polylight_render::cpu::shade_point_in` does, and so does the sphere
-    /// approximation (it has no per-light form).
-    /// Applies to frames prepared after the call; [`GpuFrame::set_specular`] changes a prepared
-    /// frame.
-    pub fn set_specular(&mut self, specular: SpecularMode) {
-        self.specular = specular;
-    }
-
-    /// [`Self::set_specular`] by value.
-    #[must_use]
-    pub fn with_specular(mut self, specular: SpecularMode) -> Self {
-        self.specular = specular;
-        self
+        self.shading.horizon()
     }
 
     /// The specular mode of newly prepared frames.
     #[must_use]
     pub fn specular(&self) -> SpecularMode {
-        self.specular
+        self.shading.specular()
     }
 
     /// The texel format the LTC table was uploaded in.

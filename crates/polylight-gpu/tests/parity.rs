@@ -6,9 +6,9 @@
 
 mod common;
 
-use polylight::{Horizon, LtcTable, SpecularMode};
+use polylight::{Horizon, LtcTable, ShadingOptions, SpecularMode};
 use polylight_gpu::{GpuRender, GpuRenderer};
-use polylight_render::cpu::{render_cpu_scalar, render_cpu_scalar_with, shade_point_with};
+use polylight_render::cpu::{render_cpu_f64, shade_point};
 use polylight_render::{CameraRays, HdrImage, Scene, SceneGeometry};
 use std::path::PathBuf;
 
@@ -61,7 +61,7 @@ fn scenes() -> Vec<(String, Scene)> {
 
 /// Tolerances, per channel, of `|gpu - cpu| / max(|cpu|, 1e-3 x mean of the CPU image)` (the
 /// floor keeps near-black pixels from dominating, as `polylight compare` does). The CPU side is
-/// the f64 scalar reference `render_cpu_scalar` (exact atan2 edge integrals).
+/// the f64 scalar reference `render_cpu_f64` (exact atan2 edge integrals).
 ///
 /// - Median <= 1e-5: f32 rounding (2^-24 = 6e-8) over the ~100 operations per light, plus the
 ///   rational edge integral's error (<= 1.5e-6 relative per edge, the core crate's test).
@@ -104,15 +104,15 @@ fn gpu_matches_cpu_on_every_scene() {
     let mut all = scenes();
     all.push(("non-convex lights".to_owned(), scene_with_non_convex_lights()));
     for (name, scene) in all {
-        let cpu = render_cpu_scalar(&scene, WIDTH, HEIGHT);
+        let cpu = render_cpu_f64(&scene, WIDTH, HEIGHT, &ShadingOptions::default());
         let g = gpu.render_detailed(&scene, WIDTH, HEIGHT).unwrap_or_else(|e| panic!("{name}: {e}"));
         compare(&name, &gpu, &scene, &cpu.image, &g);
     }
 }
 
 /// The polygon lights of every scene by the sphere approximation
-/// (`GpuRenderer::set_horizon(Horizon::SphereApproximation)`) against the CPU renderer's f64
-/// `shade_point_with(.., Horizon::SphereApproximation)` (the core's
+/// (`GpuRenderer::set_shading` with `Horizon::SphereApproximation`) against the CPU renderer's f64
+/// `shade_point` in the same mode (the core's
 /// `SpecularLobe::integrate_with(.., Horizon::SphereApproximation)` and
 /// `transformed_sphere_form_factor(.., I)`, with `shade_point`'s early-outs), shape lights
 /// and textured quads as `shade_point` shades them. Same method and tolerances as the clipped
@@ -121,8 +121,8 @@ fn gpu_matches_cpu_on_every_scene() {
 #[test]
 fn gpu_sphere_approximation_matches_the_core() {
     let Some(mut gpu) = common::renderer("gpu_sphere_approximation_matches_the_core") else { return };
-    gpu.set_horizon(Horizon::SphereApproximation);
-    let table = LtcTable::ggx();
+    let options = ShadingOptions::default().with_horizon(Horizon::SphereApproximation);
+    gpu.set_shading(&options);
     for (name, scene) in scenes() {
         let rays = CameraRays::new(&scene.camera, WIDTH, HEIGHT);
         let geometry = SceneGeometry::new(&scene);
@@ -131,7 +131,7 @@ fn gpu_sphere_approximation_matches_the_core() {
             for x in 0..WIDTH {
                 let ray = rays.ray(x, y);
                 if let Some(hit) = geometry.intersect(&ray) {
-                    let rgb = shade_point_with(&scene, table, &hit, ray.origin, Horizon::SphereApproximation);
+                    let rgb = shade_point(&scene, &options, &hit, ray.origin);
                     cpu.pixels[(x + y * WIDTH) as usize] = rgb.as_vec3().to_array();
                 }
             }
@@ -139,6 +139,35 @@ fn gpu_sphere_approximation_matches_the_core() {
         let g = gpu.render_detailed(&scene, WIDTH, HEIGHT).unwrap_or_else(|e| panic!("{name}: {e}"));
         compare(&format!("{name} (sphere approximation)"), &gpu, &scene, &cpu, &g);
     }
+}
+
+/// `GpuRenderer::set_shading` with another table (the shipped one resampled at 32x32 cells):
+/// the GPU uploads and reads it (uv mapping by the table's own size), matching the CPU's f64
+/// image with the same table within the clipped parity's tolerances, and its image is not the
+/// shipped table's. Setting the shipped options back restores the default image bit for bit.
+#[test]
+fn gpu_shades_with_the_table_it_is_given() {
+    let Some(mut gpu) = common::renderer("gpu_shades_with_the_table_it_is_given") else { return };
+    let shipped = LtcTable::ggx();
+    let size = 32;
+    let cells = (0..size * size)
+        .map(|i| {
+            let c = polylight::table::cell_coords(size, i % size, i / size);
+            shipped.lookup(c.roughness as f32, c.cos_theta as f32)
+        })
+        .collect();
+    let table = LtcTable::new(size, cells, "resampled".into()).unwrap();
+    let options = ShadingOptions::default().with_table(table).unwrap();
+    let scene = Scene::default_scene();
+    let default = gpu.render(&scene, WIDTH, HEIGHT).unwrap();
+    gpu.set_shading(&options);
+    let g = gpu.render_detailed(&scene, WIDTH, HEIGHT).unwrap();
+    let cpu = render_cpu_f64(&scene, WIDTH, HEIGHT, &options);
+    compare("default scene, 32x32 table", &gpu, &scene, &cpu.image, &g);
+    let changed = fraction_beyond(&g.image, &default, 1e-3);
+    assert!(changed > 0.05, "the 32x32 table changed only {changed:.3} of the channels by over 0.1%");
+    gpu.set_shading(&ShadingOptions::default());
+    assert!(gpu.render(&scene, WIDTH, HEIGHT).unwrap() == default, "the shipped table was not restored");
 }
 
 /// The default scene with two non-convex lights: the general clipping path (`integrate_light`,
@@ -178,7 +207,7 @@ fn fraction_beyond(a: &HdrImage, b: &HdrImage, bound: f64) -> f64 {
 
 /// Every scene, and one with non-convex lights, with per-light specular in each per-light
 /// mode (`GpuRenderer::set_specular`, shaders/per_light.wgsl) against the CPU's f64
-/// `render_cpu_scalar_with(.., mode)` (`polylight::PerLightLobe` per light), by the same method
+/// `render_cpu_f64(.., mode)` (`polylight::PerLightLobe` per light), by the same method
 /// and tolerances: the shader's direction is the same vector form factor summed in f32, and
 /// the GGX and LTC densities are the core's formulas. A run that ignored the mode, or swapped
 /// two modes, fails: on the default scene the CPU images of any two modes (the table's
@@ -191,7 +220,9 @@ fn gpu_per_light_matches_the_core() {
     let images: Vec<HdrImage> = [SpecularMode::TABLE]
         .iter()
         .chain(&modes)
-        .map(|&mode| render_cpu_scalar_with(&scene, WIDTH, HEIGHT, mode).image)
+        .map(|&mode| {
+            render_cpu_f64(&scene, WIDTH, HEIGHT, &ShadingOptions::default().with_specular(mode).unwrap()).image
+        })
         .collect();
     for i in 0..images.len() {
         for j in 0..i {
@@ -200,14 +231,18 @@ fn gpu_per_light_matches_the_core() {
         }
     }
     let non_convex = scene_with_non_convex_lights();
-    let lit = fraction_beyond(&render_cpu_scalar_with(&non_convex, WIDTH, HEIGHT, modes[0]).image, &images[1], 0.01);
+    let lit = fraction_beyond(
+        &render_cpu_f64(&non_convex, WIDTH, HEIGHT, &ShadingOptions::default().with_specular(modes[0]).unwrap()).image,
+        &images[1],
+        0.01,
+    );
     assert!(lit > 0.05, "the non-convex lights move only {lit:.4} of the channels by 1%");
     let mut all = scenes();
     all.push(("non-convex lights".to_owned(), non_convex));
     for mode in modes {
-        gpu.set_specular(mode);
+        gpu.set_shading(&ShadingOptions::default().with_specular(mode).unwrap());
         for (name, scene) in &all {
-            let cpu = render_cpu_scalar_with(scene, WIDTH, HEIGHT, mode);
+            let cpu = render_cpu_f64(scene, WIDTH, HEIGHT, &ShadingOptions::default().with_specular(mode).unwrap());
             let g = gpu.render_detailed(scene, WIDTH, HEIGHT).unwrap_or_else(|e| panic!("{name}: {e}"));
             compare(&format!("{name} ({mode})"), &gpu, scene, &cpu.image, &g);
         }

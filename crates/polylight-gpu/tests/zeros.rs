@@ -7,7 +7,7 @@ mod common;
 
 use polylight::SpecularMode;
 use polylight_render::Scene;
-use polylight_render::cpu::render_cpu_scalar;
+use polylight_render::cpu::render_cpu_f64;
 
 const CAMERA_AND_FLOOR: &str = r#"
 [camera]
@@ -31,13 +31,17 @@ fn check_black(name: &str, lights: &str) {
     let scene = Scene::parse(&format!("{CAMERA_AND_FLOOR}{lights}"), name).unwrap();
     // In every specular mode: per light, an unlit light must not become NaN or a small number.
     for mode in [SpecularMode::TABLE, SpecularMode::PER_LIGHT, SpecularMode::PER_LIGHT_LOBE] {
-        let g = gpu.clone().with_specular(mode).render_detailed(&scene, 64, 36).unwrap();
+        let g = gpu
+            .clone()
+            .with_shading(&polylight::ShadingOptions::default().with_specular(mode).unwrap())
+            .render_detailed(&scene, 64, 36)
+            .unwrap();
         let floor_pixels = g.objects.iter().filter(|&&o| o == 1).count();
         assert!(floor_pixels > 64 * 36 / 4, "{name}: the floor covers only {floor_pixels} pixels");
         assert_eq!(g.non_finite_pixels, 0, "{name} ({mode})");
         assert!(g.image.pixels.iter().flatten().all(|&c| c == 0.0), "{name} ({mode}): GPU image is not exactly black");
     }
-    let cpu = render_cpu_scalar(&scene, 64, 36);
+    let cpu = render_cpu_f64(&scene, 64, 36, &polylight::ShadingOptions::default());
     assert!(cpu.image.pixels.iter().flatten().all(|&c| c == 0.0), "{name}: CPU image is not black");
 }
 

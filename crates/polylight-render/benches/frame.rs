@@ -14,19 +14,19 @@
 //!   (a light or material edit in the viewer), for their ratio; `default_image_recycled`: the
 //!   whole frame again (geometry and rays forgotten each time) written into the last frame's
 //!   image (`VisibilityCache::recycle`) instead of a new zeroed one.
-//! - `render_270p/{simd,scalar}`: `render_cpu` and the scalar f64 `render_cpu_scalar` of the
+//! - `render_270p/{simd,scalar}`: `render_cpu` and the scalar f64 `render_cpu_f64` of the
 //!   default scene at 480x270, for their ratio.
 //! - `render_cpu_1080p_one_light/*`: the whole `render_cpu` frame of the floor lit by one light
 //!   of each kind, about 1 m across, 2.5 m up, facing down: `quad` (the SIMD kernel),
 //!   `tube`, `capped_tube`, `disk`, `ellipse`, `sphere` (the f64 shape-light lanes after the
 //!   kernel), `textured_quad` (the scalar f64 core calls per pixel after the kernel), and
 //!   `none` (visibility alone), for the cost of each
-//!   shape relative to a quad; `quad_scalar_path` is the quad through `render_cpu_scalar`.
+//!   shape relative to a quad; `quad_scalar_path` is the quad through `render_cpu_f64`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use polylight::LtcTable;
 use polylight_render::camera_ray::{CameraRays, RayRows};
-use polylight_render::cpu::{render_cpu_scalar, visibility_row};
+use polylight_render::cpu::{render_cpu_f64, visibility_row};
 use polylight_render::intersect::RowScratch;
 use polylight_render::simd::{GBuffer, KernelLight, KernelPath, MaterialTables, shade_gbuffer, shade_gbuffer_on};
 use polylight_render::{Scene, SceneGeometry, VisibilityCache, render_cpu, render_cpu_reusing};
@@ -183,16 +183,18 @@ fn bench(c: &mut Criterion) {
 
     let mut group = c.benchmark_group("render_cpu_1080p");
     group.sample_size(10);
-    group.bench_function("default", |b| b.iter(|| black_box(render_cpu(&scene, W, H))));
+    group.bench_function("default", |b| {
+        b.iter(|| black_box(render_cpu(&scene, W, H, &polylight::ShadingOptions::default())))
+    });
     let mut cache = VisibilityCache::new();
     group.bench_function("default_rays_reused", |b| {
-        b.iter(|| black_box(render_cpu_reusing(&scene, W, H, &mut cache)));
+        b.iter(|| black_box(render_cpu_reusing(&scene, W, H, &polylight::ShadingOptions::default(), &mut cache)));
     });
     let mut cache = VisibilityCache::new();
     group.bench_function("default_image_recycled", |b| {
         b.iter(|| {
             cache.forget();
-            let render = render_cpu_reusing(&scene, W, H, &mut cache);
+            let render = render_cpu_reusing(&scene, W, H, &polylight::ShadingOptions::default(), &mut cache);
             cache.recycle(black_box(render).image);
         });
     });
@@ -202,17 +204,25 @@ fn bench(c: &mut Criterion) {
     group.sample_size(10);
     for (name, light) in one_light_cases() {
         let scene = floor_scene(&light);
-        group.bench_function(name, |b| b.iter(|| black_box(render_cpu(&scene, W, H))));
+        group.bench_function(name, |b| {
+            b.iter(|| black_box(render_cpu(&scene, W, H, &polylight::ShadingOptions::default())))
+        });
     }
     // The quad through the scalar f64 path (as the shapes go), for scale.
     let scene = floor_scene(&one_light_cases()[1].1);
-    group.bench_function("quad_scalar_path", |b| b.iter(|| black_box(render_cpu_scalar(&scene, W, H))));
+    group.bench_function("quad_scalar_path", |b| {
+        b.iter(|| black_box(render_cpu_f64(&scene, W, H, &polylight::ShadingOptions::default())))
+    });
     group.finish();
 
     let mut group = c.benchmark_group("render_270p");
     group.sample_size(10);
-    group.bench_function("simd", |b| b.iter(|| black_box(render_cpu(&scene, 480, 270))));
-    group.bench_function("scalar", |b| b.iter(|| black_box(render_cpu_scalar(&scene, 480, 270))));
+    group.bench_function("simd", |b| {
+        b.iter(|| black_box(render_cpu(&scene, 480, 270, &polylight::ShadingOptions::default())))
+    });
+    group.bench_function("scalar", |b| {
+        b.iter(|| black_box(render_cpu_f64(&scene, 480, 270, &polylight::ShadingOptions::default())))
+    });
     group.finish();
 }
 

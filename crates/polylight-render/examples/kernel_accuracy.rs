@@ -1,4 +1,4 @@
-//! The f32 SIMD kernel (`render_cpu`) against the scalar f64 path (`render_cpu_scalar`) on a
+//! The f32 SIMD kernel (`render_cpu`) against the scalar f64 path (`render_cpu_f64`) on a
 //! scene: the per-pixel relative error of the red channel over pixels brighter than 1e-3 of
 //! the image's peak (median, p99, worst), and the total absolute error over the total.
 //!
@@ -6,7 +6,7 @@
 //! (default: the built-in scene at 192x108, the goldens' size).
 
 use anyhow::{Context, Result, bail};
-use polylight_render::cpu::render_cpu_scalar;
+use polylight_render::cpu::render_cpu_f64;
 use polylight_render::{Scene, render_cpu};
 
 fn main() -> Result<()> {
@@ -27,8 +27,8 @@ fn main() -> Result<()> {
         Some(path) => Scene::load(path)?,
         None => Scene::default_scene(),
     };
-    let kernel = render_cpu(&scene, size.0, size.1).image;
-    let scalar = render_cpu_scalar(&scene, size.0, size.1).image;
+    let kernel = render_cpu(&scene, size.0, size.1, &polylight::ShadingOptions::default()).image;
+    let scalar = render_cpu_f64(&scene, size.0, size.1, &polylight::ShadingOptions::default()).image;
     let peak = scalar.pixels.iter().map(|p| p[0]).fold(0.0f32, f32::max);
     let (mut relative, mut error, mut total) = (Vec::new(), 0.0f64, 0.0f64);
     for (got, want) in kernel.pixels.iter().zip(&scalar.pixels) {

@@ -9,7 +9,7 @@
 
 use anyhow::{Context, Result, bail};
 use polylight::Horizon;
-use polylight_render::{Scene, render_cpu_with};
+use polylight_render::{Scene, render_cpu};
 use std::time::Instant;
 
 fn main() -> Result<()> {
@@ -44,7 +44,12 @@ fn main() -> Result<()> {
     let mut best = f64::INFINITY;
     for _ in 0..frames {
         let start = Instant::now();
-        std::hint::black_box(render_cpu_with(&scene, size.0, size.1, horizon));
+        std::hint::black_box(render_cpu(
+            &scene,
+            size.0,
+            size.1,
+            &polylight::ShadingOptions::default().with_horizon(horizon),
+        ));
         best = best.min(start.elapsed().as_secs_f64() * 1e3);
     }
     let name = scene_path.as_deref().unwrap_or("the default scene");

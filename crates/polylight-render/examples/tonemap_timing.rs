@@ -17,7 +17,7 @@ fn fastest(mut f: impl FnMut() -> u64) -> f64 {
 }
 
 fn main() {
-    let image = render_cpu(&Scene::default_scene(), 1280, 720).image;
+    let image = render_cpu(&Scene::default_scene(), 1280, 720, &polylight::ShadingOptions::default()).image;
     let table = TonemapTable::new(0.0);
     let formula = |p: &[f32; 3]| p.map(|x| tonemap_byte_exact(x, 1.0));
     let sum = |b: [u8; 3]| u64::from(b[0]) + u64::from(b[1]) + u64::from(b[2]);

@@ -41,7 +41,8 @@ use polylight::horizon::transformed_sphere_form_factor;
 use polylight::polygon::form_factor;
 use polylight::texture::{TexturedQuad, textured_form_factor};
 use polylight::{
-    Horizon, LtcTable, PerLightLobe, Polygon, ShadingFrame, Sides, SpecularLobe, SpecularMode, TableEntry,
+    Horizon, LtcTable, PerLightLobe, Polygon, ShadingFrame, ShadingOptions, Sides, SpecularLobe, SpecularMode,
+    TableEntry,
 };
 use rayon::prelude::*;
 
@@ -54,46 +55,41 @@ pub struct CpuRender {
     pub non_finite_pixels: usize,
 }
 
-/// Renders `scene` at `width x height` with the shipped GGX table, rows in parallel (rayon):
+/// Renders `scene` at `width x height` shaded as `options` say, rows in parallel (rayon):
 /// each row's primary visibility fills a G-buffer ([`visibility_row`]), which the f32 SIMD
 /// kernel ([`crate::simd::shade_gbuffer`]) shades while it is still in cache. The kernel
-/// computes [`shade_point`] in f32 (see [`crate::simd`] for how close it is).
+/// computes [`shade_point`] in f32 (see [`crate::simd`] for how close it is), with either
+/// horizon treatment (the sphere approximation by [`crate::simd::clipless`], within the
+/// kernel's tolerance of [`shade_point`]).
+///
+/// The kernel shades the table's specular only: options whose polygon specular is per light
+/// ([`ShadingOptions::polygon_specular`]) are rendered by [`render_cpu_f64`] instead (exact,
+/// not real time).
 #[must_use]
-pub fn render_cpu(scene: &Scene, width: u32, height: u32) -> CpuRender {
-    render(scene, width, height, None, Horizon::Clip)
+pub fn render_cpu(scene: &Scene, width: u32, height: u32, options: &ShadingOptions) -> CpuRender {
+    if options.polygon_specular() != SpecularMode::TABLE {
+        return render_cpu_f64(scene, width, height, options);
+    }
+    render(scene, width, height, None, options)
 }
 
 /// [`render_cpu`] that keeps the G-buffer rows in `cache` and shades the stored ones again
 /// while the camera, the objects, the meshes and the size are those they were cast for (an
 /// edit of lights or materials only), and writes into an image handed back by
 /// [`VisibilityCache::recycle`] when it has this size. The same image as [`render_cpu`], bit
-/// for bit.
+/// for bit (per-light specular goes to [`render_cpu_f64`] and leaves `cache` alone).
 #[must_use]
-pub fn render_cpu_reusing(scene: &Scene, width: u32, height: u32, cache: &mut VisibilityCache) -> CpuRender {
-    render(scene, width, height, Some(cache), Horizon::Clip)
-}
-
-/// [`render_cpu`] with the horizon treatment of the untextured polygon lights chosen:
-/// [`Horizon::Clip`] is [`render_cpu`]; [`Horizon::SphereApproximation`] shades them as
-/// [`shade_point_with`] does (the unclipped transformed vector form factor through the clipped
-/// sphere; a light wholly below the horizon or behind a one-sided light gives 0), in the same
-/// f32 kernel ([`crate::simd::clipless`]), within the kernel's tolerance of
-/// [`shade_point_with`].
-#[must_use]
-pub fn render_cpu_with(scene: &Scene, width: u32, height: u32, horizon: Horizon) -> CpuRender {
-    render(scene, width, height, None, horizon)
-}
-
-/// [`render_cpu_reusing`] with the horizon treatment chosen ([`render_cpu_with`]).
-#[must_use]
-pub fn render_cpu_reusing_with(
+pub fn render_cpu_reusing(
     scene: &Scene,
     width: u32,
     height: u32,
+    options: &ShadingOptions,
     cache: &mut VisibilityCache,
-    horizon: Horizon,
 ) -> CpuRender {
-    render(scene, width, height, Some(cache), horizon)
+    if options.polygon_specular() != SpecularMode::TABLE {
+        return render_cpu_f64(scene, width, height, options);
+    }
+    render(scene, width, height, Some(cache), options)
 }
 
 fn render(
@@ -101,9 +97,10 @@ fn render(
     width: u32,
     height: u32,
     mut cache: Option<&mut VisibilityCache>,
-    horizon: Horizon,
+    options: &ShadingOptions,
 ) -> CpuRender {
-    let tables = MaterialTables::new(LtcTable::ggx(), &scene.materials);
+    let (table, horizon) = (options.table(), options.horizon());
+    let tables = MaterialTables::new(table, &scene.materials);
     // Textured quads are shaded with the scalar core calls, like the shape lights.
     let lights: Vec<KernelLight> = scene
         .lights
@@ -113,8 +110,7 @@ fn render(
         .collect();
     let shapes: Vec<LaneShapeLight> = scene.shape_lights.iter().map(LaneShapeLight::new).collect();
     let shape_materials = ShapeMaterials::new(&scene.materials);
-    let others =
-        Others { scene, table: LtcTable::ggx(), tables: &tables, materials: &shape_materials, shapes: &shapes };
+    let others = Others { scene, table, tables: &tables, materials: &shape_materials, shapes: &shapes };
     let scalar_only = has_scalar_only_lights(scene);
     let shading = RowShading { tables: &tables, lights: &lights, others: &others, scalar_only };
     let eye = scene.camera.position;
@@ -317,22 +313,13 @@ impl RowHits for GBufferRow<'_> {
     }
 }
 
-/// The scalar f64 renderer: [`shade_point`] at every pixel, rows in parallel. The reference
-/// that [`render_cpu`]'s kernel is tested against, and the baseline of its benchmark.
+/// The f64 renderer: [`shade_point`] at every pixel, rows in parallel. The reference that
+/// [`render_cpu`]'s kernel is tested against, the baseline of its benchmark, and the renderer
+/// of per-light specular: for accuracy studies and offline images, not real time.
 #[must_use]
-pub fn render_cpu_scalar(scene: &Scene, width: u32, height: u32) -> CpuRender {
-    render_cpu_scalar_with(scene, width, height, SpecularMode::TABLE)
-}
-
-/// [`render_cpu_scalar`] with the specular of the untextured polygon lights in `mode`
-/// ([`shade_point_in`]): [`SpecularMode::TABLE`] is [`render_cpu_scalar`] bit for bit, the
-/// per-light modes take the Schlick weight and the lobe at each light (`polylight::per_light`).
-/// In f64 on every pixel: for accuracy studies and offline images, not real time.
-#[must_use]
-pub fn render_cpu_scalar_with(scene: &Scene, width: u32, height: u32, mode: SpecularMode) -> CpuRender {
+pub fn render_cpu_f64(scene: &Scene, width: u32, height: u32, options: &ShadingOptions) -> CpuRender {
     let rays = CameraRays::new(&scene.camera, width, height);
     let geometry = SceneGeometry::new(scene);
-    let table = LtcTable::ggx();
     let mut image = HdrImage::black(width, height);
     let non_finite_pixels = image
         .pixels
@@ -343,7 +330,7 @@ pub fn render_cpu_scalar_with(scene: &Scene, width: u32, height: u32, mode: Spec
             for (x, pixel) in row.iter_mut().enumerate() {
                 let ray = rays.ray(x as u32, y as u32);
                 let Some(hit) = geometry.intersect(&ray) else { continue };
-                let rgb = shade_point_in(scene, table, &hit, ray.origin, mode).as_vec3().to_array();
+                let rgb = shade_point(scene, options, &hit, ray.origin).as_vec3().to_array();
                 if rgb.iter().all(|c| c.is_finite()) {
                     *pixel = rgb;
                 } else {
@@ -357,50 +344,39 @@ pub fn render_cpu_scalar_with(scene: &Scene, width: u32, height: u32, mode: Spec
 }
 
 /// Linear RGB radiance toward `eye` at `hit` from every light of `scene` (see the
-/// [module docs](self)): polygon lights, textured quads and shape lights.
+/// [module docs](self)), in f64, shaded as `options` say.
+///
+/// - Untextured polygon lights: with [`Horizon::Clip`] clipped to the horizon (exact); with
+///   [`Horizon::SphereApproximation`] their unclipped transformed form-factor vector through
+///   the horizon-clipped sphere (`polylight::horizon`), specular and diffuse alike, as the GPU
+///   renderer's sphere mode does. In both, a one-sided light seen from behind and a light
+///   wholly below the horizon give exactly 0 (so the approximation cannot leak light from below
+///   the surface). Their specular is the table's split, or per light
+///   ([`ShadingOptions::polygon_specular`]): `polylight::PerLightLobe` per light, set up once per
+///   point from the point's own table lookup, its Schlick weight and lobe ratio applied per
+///   colour channel.
+/// - Textured quads and shape lights: clipped, with the table's specular, in every mode.
 #[must_use]
-pub fn shade_point(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3) -> DVec3 {
-    shade_point_with(scene, table, hit, eye, Horizon::Clip)
-}
-
-/// [`shade_point`] with the horizon treatment of the untextured polygon lights chosen
-/// (issue 5.3): [`Horizon::Clip`] clips them to the horizon (exact, what [`shade_point`] does);
-/// [`Horizon::SphereApproximation`] shades their unclipped transformed form-factor vector
-/// through the horizon-clipped sphere (`polylight::horizon`), specular and diffuse alike, as the
-/// GPU renderer's sphere mode does. In both modes a one-sided light seen from behind and a light
-/// wholly below the horizon give exactly 0 (the renderer's early-outs, so the approximation
-/// cannot leak light from below the surface). Textured quads and shape lights are shaded as
-/// [`shade_point`] does in both modes.
-#[must_use]
-pub fn shade_point_with(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3, horizon: Horizon) -> DVec3 {
-    let Some(point) = PointShading::new(scene, table, hit, eye) else { return DVec3::ZERO };
+pub fn shade_point(scene: &Scene, options: &ShadingOptions, hit: &Hit, eye: DVec3) -> DVec3 {
+    let Some(point) = PointShading::new(scene, options.table(), hit, eye) else { return DVec3::ZERO };
+    let untextured = scene.lights.iter().filter(|l| l.texture.is_none());
+    let mode = options.polygon_specular();
     let mut radiance = DVec3::ZERO;
-    for light in scene.lights.iter().filter(|l| l.texture.is_none()) {
-        radiance += point.polygon(light, horizon);
-    }
-    radiance + point.scalar_only_lights(scene)
-}
-
-/// [`shade_point`] with the specular of the untextured polygon lights in `mode`: for
-/// [`SpecularMode::TABLE`] the same bits; otherwise `polylight::PerLightLobe` per light (set
-/// up once per point from the point's own table lookup), its Schlick weight and lobe ratio applied per
-/// colour channel. Textured quads and shape lights are shaded as [`shade_point`] does.
-#[must_use]
-pub fn shade_point_in(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3, mode: SpecularMode) -> DVec3 {
     if mode == SpecularMode::TABLE {
-        return shade_point(scene, table, hit, eye);
-    }
-    let Some(point) = PointShading::new(scene, table, hit, eye) else { return DVec3::ZERO };
-    let material = &scene.materials[hit.material];
-    let lobe = PerLightLobe::from_lookup(point.lobe, point.entry, material.alpha(), point.local_view);
-    let f0 = material.f0();
-    let mut radiance = DVec3::ZERO;
-    for light in scene.lights.iter().filter(|l| l.texture.is_none()) {
-        let Some((polygon, sides)) = point.local_polygon(light) else { continue };
-        let terms = lobe.integrate(&polygon, sides, mode);
-        let specular = f0.to_array().map(|f0| terms.specular(f0));
-        radiance +=
-            light.radiance() * (point.diffuse_color * form_factor(&polygon, sides) + DVec3::from_array(specular));
+        for light in untextured {
+            radiance += point.polygon(light, options.horizon());
+        }
+    } else {
+        let material = &scene.materials[hit.material];
+        let lobe = PerLightLobe::from_lookup(point.lobe, point.entry, material.alpha(), point.local_view);
+        let f0 = material.f0();
+        for light in untextured {
+            let Some((polygon, sides)) = point.local_polygon(light) else { continue };
+            let terms = lobe.integrate(&polygon, sides, mode);
+            let specular = f0.to_array().map(|f0| terms.specular(f0));
+            radiance +=
+                light.radiance() * (point.diffuse_color * form_factor(&polygon, sides) + DVec3::from_array(specular));
+        }
     }
     radiance + point.scalar_only_lights(scene)
 }
@@ -408,8 +384,8 @@ pub fn shade_point_in(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3, mo
 /// What [`render_cpu`]'s kernel leaves out, at one point: the textured quads and shape lights of
 /// `scene`, in f64 exactly as [`shade_point`] computes them (0 when there are none).
 #[must_use]
-pub fn shade_point_scalar_only(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3) -> DVec3 {
-    PointShading::new(scene, table, hit, eye).map_or(DVec3::ZERO, |point| point.scalar_only_lights(scene))
+pub fn shade_point_scalar_only(scene: &Scene, options: &ShadingOptions, hit: &Hit, eye: DVec3) -> DVec3 {
+    PointShading::new(scene, options.table(), hit, eye).map_or(DVec3::ZERO, |point| point.scalar_only_lights(scene))
 }
 
 /// Whether `scene` has lights that [`render_cpu`] shades outside its kernel.

@@ -135,7 +135,7 @@ pub mod tonemap_table;
 pub mod visibility_cache;
 
 pub use camera_ray::{CameraRays, Ray};
-pub use cpu::{CpuRender, render_cpu, render_cpu_reusing, render_cpu_reusing_with, render_cpu_with, shade_point};
+pub use cpu::{CpuRender, render_cpu, render_cpu_f64, render_cpu_reusing, shade_point};
 pub use hdr_image::HdrImage;
 pub use image_out::{ImageFormat, ImageOutError, write_image};
 pub use intersect::{Hit, SceneGeometry};

@@ -66,7 +66,7 @@ fn expected_floor(scene: &Scene, ray: &Ray) -> Option<DVec3> {
 #[test]
 fn floor_pixels_match_polylight_shade_and_misses_are_black() {
     let scene = Scene::parse(FLOOR_AND_PANEL, "floor.toml").unwrap();
-    let render = render_cpu(&scene, W, H);
+    let render = render_cpu(&scene, W, H, &polylight::ShadingOptions::default());
     assert_eq!(render.non_finite_pixels, 0);
     let rays = CameraRays::new(&scene.camera, W, H);
     let (mut checked, mut lit, mut missed) = (0, 0, 0);
@@ -112,7 +112,7 @@ fn floor_pixels_match_polylight_shade_shape_for_every_shape() {
         let scene = Scene::parse(&floor_with(text), "floor.toml").unwrap_or_else(|e| panic!("{e}"));
         assert_eq!((scene.lights.len(), scene.shape_lights.len()), (0, 1));
         let light = &scene.shape_lights[0];
-        let render = render_cpu(&scene, W, H);
+        let render = render_cpu(&scene, W, H, &polylight::ShadingOptions::default());
         assert_eq!(render.non_finite_pixels, 0);
         let rays = CameraRays::new(&scene.camera, W, H);
         let material = &scene.materials[0];
@@ -149,7 +149,7 @@ fn floor_pixels_match_polylight_shade_shape_for_every_shape() {
 /// texture puts each colour where its half of the light is.
 #[test]
 fn textured_quads_shade_with_their_texture() {
-    use polylight_render::cpu::render_cpu_scalar;
+    use polylight_render::cpu::render_cpu_f64;
     let dir = tempfile::tempdir().unwrap();
     // sRGB 188 is linear 0.50289; 0 and 255 are exact.
     image::RgbImage::from_pixel(4, 4, image::Rgb([255, 188, 0])).save(dir.path().join("flat.png")).unwrap();
@@ -161,7 +161,10 @@ fn textured_quads_shade_with_their_texture() {
     let textured = parse(&floor_with(&format!("{panel}texture = \"flat.png\"")));
     let srgb_188 = ((188.0 / 255.0 + 0.055) / 1.055f64).powf(2.4) as f32;
     let plain = parse(&floor_with(&format!("{panel}color = [1, {}, 0]", f64::from(srgb_188))));
-    let (a, b) = (render_cpu_scalar(&textured, W, H), render_cpu_scalar(&plain, W, H));
+    let (a, b) = (
+        render_cpu_f64(&textured, W, H, &polylight::ShadingOptions::default()),
+        render_cpu_f64(&plain, W, H, &polylight::ShadingOptions::default()),
+    );
     let mut lit = 0;
     for (p, q) in a.image.pixels.iter().zip(&b.image.pixels) {
         for c in 0..3 {
@@ -175,7 +178,7 @@ fn textured_quads_shade_with_their_texture() {
     // Low and wide, so that the floor under it sees a sharp footprint.
     let low = "shape = \"rectangle\"\ntranslation = [0, 0.3, 0]\nrotation_deg = [90, 0, 0]\nscale = [1.5, 1.5, 1]\nintensity = 5";
     let halves = parse(&floor_with(&format!("{low}\ntexture = \"halves.png\"")));
-    let render = render_cpu(&halves, W, H);
+    let render = render_cpu(&halves, W, H, &polylight::ShadingOptions::default());
     let rays = CameraRays::new(&halves.camera, W, H);
     // The lookup is blurred, so the floor is purple near the middle: compare the red share of
     // the two sides.
@@ -204,13 +207,21 @@ fn a_one_sided_light_seen_from_behind_contributes_nothing() {
         "[[light]]\nvertices = [[-1, 1.5, 0.5], [-0.4, 1.5, 0.5], [-0.4, 1.5, 1.2], [-1, 1.5, 1.2]]\nintensity = 3\n";
     let b_up =
         "[[light]]\nvertices = [[-1, 1.5, 1.2], [-0.4, 1.5, 1.2], [-0.4, 1.5, 0.5], [-1, 1.5, 0.5]]\nintensity = 3\n";
-    let render = |extra: &str| render_cpu(&Scene::parse(&format!("{FLOOR_AND_PANEL}{extra}"), "t.toml").unwrap(), W, H);
+    let render = |extra: &str| {
+        render_cpu(
+            &Scene::parse(&format!("{FLOOR_AND_PANEL}{extra}"), "t.toml").unwrap(),
+            W,
+            H,
+            &polylight::ShadingOptions::default(),
+        )
+    };
     let only_a = render("").image;
     let both = render(b_down).image;
     let flipped = render(b_up).image;
     assert_eq!(flipped, only_a, "the flipped light adds exactly 0");
     let scene_b = FLOOR_AND_PANEL.split("[[light]]").next().unwrap().to_owned() + b_down;
-    let only_b = render_cpu(&Scene::parse(&scene_b, "b.toml").unwrap(), W, H).image;
+    let only_b =
+        render_cpu(&Scene::parse(&scene_b, "b.toml").unwrap(), W, H, &polylight::ShadingOptions::default()).image;
     let mut darker = 0;
     for ((f, a), (b, both)) in flipped.pixels.iter().zip(&only_a.pixels).zip(only_b.pixels.iter().zip(&both.pixels)) {
         for c in 0..3 {
@@ -224,7 +235,7 @@ fn a_one_sided_light_seen_from_behind_contributes_nothing() {
 
 #[test]
 fn default_scene_renders_finite_non_negative_and_lit() {
-    let render = render_cpu(&Scene::default_scene(), 64, 36);
+    let render = render_cpu(&Scene::default_scene(), 64, 36, &polylight::ShadingOptions::default());
     assert_eq!(render.non_finite_pixels, 0);
     assert_eq!(render.image.pixels.len(), 64 * 36);
     assert!(render.image.pixels.iter().flatten().all(|c| c.is_finite() && *c >= 0.0));
@@ -332,9 +343,9 @@ fn tonemap_and_oetf_are_the_stated_curves() {
 mod kernel {
     use glam::DVec3;
     use polylight::{Horizon, LtcTable, Polygon, ShadingFrame, SpecularLobe};
-    use polylight_render::cpu::{render_cpu_scalar, shade_point_with};
+    use polylight_render::cpu::render_cpu_f64;
     use polylight_render::simd::{GBuffer, KernelLight, MaterialTables, shade_gbuffer};
-    use polylight_render::{CameraRays, Hit, Scene, SceneGeometry, render_cpu, render_cpu_with, shade_point};
+    use polylight_render::{CameraRays, Hit, Scene, SceneGeometry, render_cpu, shade_point};
 
     /// SplitMix64: a seeded, dependency-free source of test configurations.
     struct Rng(u64);
@@ -393,10 +404,15 @@ mod kernel {
     ///   i.e. `63 * range` per unit coordinate, relative to `M^-1` that is within `kappa`, and
     ///   the integral follows the matrix's relative change times 2 (both endpoints).
     fn tolerance(scene: &Scene, hit: &Hit, eye: DVec3) -> DVec3 {
+        tolerance_with(scene, LtcTable::ggx(), hit, eye)
+    }
+
+    /// [`tolerance`] for shading with `table` (its size sets the lookup's uv scale).
+    fn tolerance_with(scene: &Scene, table: &LtcTable, hit: &Hit, eye: DVec3) -> DVec3 {
         let eps = f64::from(f32::EPSILON);
         let Ok(frame) = ShadingFrame::new(hit.normal, eye - hit.position) else { return DVec3::ZERO };
         let material = &scene.materials[hit.material];
-        let (lobe, entry) = SpecularLobe::unit(LtcTable::ggx(), material.alpha(), frame.local_view());
+        let (lobe, entry) = SpecularLobe::unit(table, material.alpha(), frame.local_view());
         let svd = |m: glam::DMat3| {
             // Singular values of the 2x2 block in the xz-plane (the middle one is 1).
             let (a, b, c, d) = (m.x_axis.x, m.z_axis.x, m.x_axis.z, m.z_axis.z);
@@ -406,7 +422,7 @@ mod kernel {
             big.max(1.0) / small.min(1.0)
         };
         let kappa = svd(lobe.m_inv);
-        let table_term = 2.0 * kappa * 63.0 * eps / (1.0 - frame.cos_theta()).max(eps).sqrt();
+        let table_term = 2.0 * kappa * (table.size() - 1) as f64 * eps / (1.0 - frame.cos_theta()).max(eps).sqrt();
         let albedo = material.f0() * f64::from(entry.norm) + (DVec3::ONE - material.f0()) * f64::from(entry.fresnel);
         let p = hit.position - eye;
         let mut tol = DVec3::ZERO;
@@ -489,7 +505,7 @@ mod kernel {
             non_convex += usize::from(star);
             let scene = scene_with(material, vec![(vertices, i % 3 == 0)]);
             let hit = Hit { t: p.length(), position: eye + p, normal: n, material: 0 };
-            let want = shade_point(&scene, LtcTable::ggx(), &hit, eye);
+            let want = shade_point(&scene, &polylight::ShadingOptions::default(), &hit, eye);
             let (got, non_finite) = kernel(&scene, &[Some(hit)], eye);
             assert_eq!(non_finite, 0);
             let tol = tolerance(&scene, &hit, eye) + want.abs() * 1e-6;
@@ -540,7 +556,7 @@ mod kernel {
                 .collect();
             let scene = scene_with(material, vec![(vertices, true)]);
             let hit = Hit { t: p.length(), position: eye + p, normal: n, material: 0 };
-            let want = shade_point(&scene, LtcTable::ggx(), &hit, eye);
+            let want = shade_point(&scene, &polylight::ShadingOptions::default(), &hit, eye);
             assert!(want.min_element() > 0.0, "config {i}: the light is lit and above the horizon");
             let (got, non_finite) = kernel(&scene, &[Some(hit)], eye);
             assert_eq!(non_finite, 0);
@@ -599,16 +615,44 @@ mod kernel {
         }
     }
 
-    /// `render_cpu` (the kernel) against `render_cpu_scalar` (`shade_point` per pixel) on the
+    /// `render_cpu` (the kernel) against `render_cpu_f64` (`shade_point` per pixel) on the
     /// default scene: every pixel within its tolerance, misses identical.
     #[test]
     fn default_scene_matches_the_scalar_renderer() {
+        kernel_matches_the_f64_renderer(&Scene::default_scene(), &polylight::ShadingOptions::default());
+    }
+
+    /// The same with a table of another size (the shipped one resampled at 32x32 cells): both
+    /// renderers read the table they are given, and its image is not the shipped table's.
+    #[test]
+    fn another_table_matches_the_scalar_renderer_and_changes_the_image() {
+        let shipped = LtcTable::ggx();
+        let size = 32;
+        let cells = (0..size * size)
+            .map(|i| {
+                let c = polylight::table::cell_coords(size, i % size, i / size);
+                shipped.lookup(c.roughness as f32, c.cos_theta as f32)
+            })
+            .collect();
+        let table = LtcTable::new(size, cells, "resampled".into()).unwrap();
+        let options = polylight::ShadingOptions::default().with_table(table).unwrap();
         let scene = Scene::default_scene();
+        kernel_matches_the_f64_renderer(&scene, &options);
         let (w, h) = (160, 90);
-        let (fast, slow) = (render_cpu(&scene, w, h), render_cpu_scalar(&scene, w, h));
+        let (ours, default) = (
+            render_cpu(&scene, w, h, &options).image,
+            render_cpu(&scene, w, h, &polylight::ShadingOptions::default()).image,
+        );
+        let changed = ours.pixels.iter().zip(&default.pixels).filter(|(a, b)| a != b).count();
+        assert!(changed > (w * h / 4) as usize, "the 32x32 table changed only {changed} pixels");
+    }
+
+    fn kernel_matches_the_f64_renderer(scene: &Scene, options: &polylight::ShadingOptions) {
+        let (w, h) = (160, 90);
+        let (fast, slow) = (render_cpu(scene, w, h, options), render_cpu_f64(scene, w, h, options));
         assert_eq!((fast.non_finite_pixels, slow.non_finite_pixels), (0, 0));
         let rays = CameraRays::new(&scene.camera, w, h);
-        let geometry = SceneGeometry::new(&scene);
+        let geometry = SceneGeometry::new(scene);
         let mut lit = 0;
         for y in 0..h {
             for x in 0..w {
@@ -616,7 +660,7 @@ mod kernel {
                 let (got, want) = (DVec3::from_array(got.map(f64::from)), DVec3::from_array(want.map(f64::from)));
                 let ray = rays.ray(x, y);
                 let tol = match geometry.intersect(&ray) {
-                    Some(hit) => tolerance(&scene, &hit, ray.origin) + want.abs() * 1e-6,
+                    Some(hit) => tolerance_with(scene, options.table(), &hit, ray.origin) + want.abs() * 1e-6,
                     None => DVec3::ZERO,
                 };
                 assert!((got - want).abs().cmple(tol).all(), "pixel ({x}, {y}): {got} vs {want}, tolerance {tol}");
@@ -626,7 +670,21 @@ mod kernel {
         assert!(lit > (w * h / 2) as usize, "{lit} lit pixels");
     }
 
-    /// `render_cpu` against `render_cpu_scalar` on `scenes/shapes.toml` (one light of every
+    /// Per-light specular is not in the kernel: `render_cpu` and `render_cpu_reusing` hand
+    /// it to the f64 renderer, bit for bit.
+    #[test]
+    fn per_light_specular_renders_through_the_f64_renderer() {
+        use polylight::SpecularMode;
+        use polylight_render::{VisibilityCache, render_cpu_reusing};
+        let scene = Scene::default_scene();
+        let options = polylight::ShadingOptions::default().with_specular(SpecularMode::PER_LIGHT).unwrap();
+        let want = render_cpu_f64(&scene, 64, 36, &options);
+        assert!(render_cpu(&scene, 64, 36, &options) == want);
+        assert!(render_cpu_reusing(&scene, 64, 36, &options, &mut VisibilityCache::default()) == want);
+        assert!(want != render_cpu_f64(&scene, 64, 36, &polylight::ShadingOptions::default()));
+    }
+
+    /// `render_cpu` against `render_cpu_f64` on `scenes/shapes.toml` (one light of every
     /// shape, a textured quad and a plain quad): every pixel within the kernel's tolerance for
     /// the plain quad, the rest exact but for f32 rounding; and the shape lights do light it.
     #[test]
@@ -634,7 +692,10 @@ mod kernel {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/shapes.toml");
         let scene = Scene::load(path).unwrap_or_else(|e| panic!("{e}"));
         let (w, h) = (160, 90);
-        let (fast, slow) = (render_cpu(&scene, w, h), render_cpu_scalar(&scene, w, h));
+        let (fast, slow) = (
+            render_cpu(&scene, w, h, &polylight::ShadingOptions::default()),
+            render_cpu_f64(&scene, w, h, &polylight::ShadingOptions::default()),
+        );
         assert_eq!((fast.non_finite_pixels, slow.non_finite_pixels), (0, 0));
         let rays = CameraRays::new(&scene.camera, w, h);
         let geometry = SceneGeometry::new(&scene);
@@ -655,7 +716,7 @@ mod kernel {
                 assert!((got - want).abs().cmple(tol).all(), "pixel ({x}, {y}): {got} vs {want}, tolerance {tol}");
                 lit += usize::from(want.max_element() > 0.01);
                 if let Some(hit) = hit {
-                    let plain = shade_point(&polygons_only, LtcTable::ggx(), &hit, ray.origin);
+                    let plain = shade_point(&polygons_only, &polylight::ShadingOptions::default(), &hit, ray.origin);
                     brighter += usize::from(want.max_element() > 2.0 * plain.max_element() + 1e-3);
                 }
             }
@@ -703,20 +764,21 @@ mod kernel {
         assert_eq!(got[7], DVec3::ZERO, "a miss is black");
         // Just under a two-sided emitter the diffuse form factor is nearly 1 (the quad fills
         // most of the hemisphere), as in the scalar path.
-        let want = shade_point(&scene, LtcTable::ggx(), &hits[8].unwrap(), eye);
+        let want = shade_point(&scene, &polylight::ShadingOptions::default(), &hits[8].unwrap(), eye);
         let tol = tolerance(&scene, &hits[8].unwrap(), eye);
         assert!((got[8] - want).abs().cmple(tol).all() && want.min_element() > 0.1, "{} vs {want}", got[8]);
     }
 
-    /// `render_cpu_with(.., SphereApproximation)` (the kernel's clipless path) against
-    /// `shade_point_with(.., SphereApproximation)` at every pixel of `scene`; returns the lit
+    /// `render_cpu(.., SphereApproximation)` (the kernel's clipless path) against
+    /// `shade_point(.., SphereApproximation)` at every pixel of `scene`; returns the lit
     /// pixels and the worst error over its tolerance. The tolerance is the clipped path's
     /// ([`tolerance`]: the vertices' f32 rounding, the fast edge fit, the table) times 3, the
     /// clipped cap's slope in the vector form factor away from `|F| = 1` (its area and centre
     /// move with `F`, each by at most a perimeter's worth; `tests/simd_clipless.rs`), plus the
     /// f32 cap's own 2e-6 per light.
     fn check_sphere_mode(scene: &Scene, w: u32, h: u32) -> (usize, f64) {
-        let fast = render_cpu_with(scene, w, h, Horizon::SphereApproximation);
+        let fast =
+            render_cpu(scene, w, h, &polylight::ShadingOptions::default().with_horizon(Horizon::SphereApproximation));
         assert_eq!(fast.non_finite_pixels, 0);
         let rays = CameraRays::new(&scene.camera, w, h);
         let geometry = SceneGeometry::new(scene);
@@ -728,8 +790,12 @@ mod kernel {
                 let ray = rays.ray(x, y);
                 let (want, tol) = match geometry.intersect(&ray) {
                     Some(hit) => {
-                        let want =
-                            shade_point_with(scene, LtcTable::ggx(), &hit, ray.origin, Horizon::SphereApproximation);
+                        let want = shade_point(
+                            scene,
+                            &polylight::ShadingOptions::default().with_horizon(Horizon::SphereApproximation),
+                            &hit,
+                            ray.origin,
+                        );
                         (want, 3.0 * tolerance(scene, &hit, ray.origin) + cap + want.abs() * 1e-6)
                     }
                     None => (DVec3::ZERO, DVec3::ZERO),
@@ -747,12 +813,15 @@ mod kernel {
     /// exact mode where the scene's light crosses the floor's horizon (the approximation is not
     /// exact there), agreeing elsewhere.
     #[test]
-    fn sphere_mode_matches_shade_point_with_on_the_default_scene() {
+    fn sphere_mode_matches_shade_point_on_the_default_scene() {
         let scene = Scene::default_scene();
         let (w, h) = (160, 90);
         let (lit, worst) = check_sphere_mode(&scene, w, h);
         assert!(lit > (w * h / 2) as usize, "{lit} lit pixels");
-        let (exact, sphere) = (render_cpu(&scene, w, h), render_cpu_with(&scene, w, h, Horizon::SphereApproximation));
+        let (exact, sphere) = (
+            render_cpu(&scene, w, h, &polylight::ShadingOptions::default()),
+            render_cpu(&scene, w, h, &polylight::ShadingOptions::default().with_horizon(Horizon::SphereApproximation)),
+        );
         let value = |p: [f32; 3]| DVec3::from_array(p.map(f64::from));
         let differ = exact
             .image
@@ -775,7 +844,7 @@ mod kernel {
     /// The sphere mode on `scenes/shapes.toml`: its plain quad by the kernel's clipless path,
     /// the other lights as in the exact mode.
     #[test]
-    fn sphere_mode_matches_shade_point_with_on_the_shapes_scene() {
+    fn sphere_mode_matches_shade_point_on_the_shapes_scene() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/shapes.toml");
         let scene = Scene::load(path).unwrap_or_else(|e| panic!("{e}"));
         let (lit, worst) = check_sphere_mode(&scene, 160, 90);
@@ -786,15 +855,25 @@ mod kernel {
     /// Switching modes through one cache gives each mode's fresh image, bit for bit.
     #[test]
     fn switching_horizon_modes_through_the_cache_gives_the_fresh_images() {
-        use polylight_render::{VisibilityCache, render_cpu_reusing_with};
+        use polylight_render::{VisibilityCache, render_cpu_reusing};
         let scene = Scene::default_scene();
         let (w, h) = (96, 54);
-        let fresh_clip = render_cpu(&scene, w, h);
-        let fresh_sphere = render_cpu_with(&scene, w, h, Horizon::SphereApproximation);
-        assert_eq!(fresh_clip.image, render_cpu_with(&scene, w, h, Horizon::Clip).image);
+        let fresh_clip = render_cpu(&scene, w, h, &polylight::ShadingOptions::default());
+        let fresh_sphere =
+            render_cpu(&scene, w, h, &polylight::ShadingOptions::default().with_horizon(Horizon::SphereApproximation));
+        assert_eq!(
+            fresh_clip.image,
+            render_cpu(&scene, w, h, &polylight::ShadingOptions::default().with_horizon(Horizon::Clip)).image
+        );
         let mut cache = VisibilityCache::default();
         for horizon in [Horizon::Clip, Horizon::SphereApproximation, Horizon::Clip, Horizon::SphereApproximation] {
-            let render = render_cpu_reusing_with(&scene, w, h, &mut cache, horizon);
+            let render = render_cpu_reusing(
+                &scene,
+                w,
+                h,
+                &polylight::ShadingOptions::default().with_horizon(horizon),
+                &mut cache,
+            );
             let want = if horizon == Horizon::Clip { &fresh_clip } else { &fresh_sphere };
             assert_eq!(render.image, want.image, "{horizon:?}");
             cache.recycle(render.image);

@@ -148,8 +148,8 @@ fn mesh_cube_renders_like_the_box_primitive() {
     let boxed = format!("{CAMERA}\n[[object]]\nshape = \"box\"\n{transform}\n\n{lights}");
     let meshed = format!("{}\n{lights}", gltf_scene("cube.gltf", transform));
     let (w, h) = (64, 48);
-    let a = render_cpu(&parse(&boxed).unwrap(), w, h);
-    let b = render_cpu(&parse(&meshed).unwrap(), w, h);
+    let a = render_cpu(&parse(&boxed).unwrap(), w, h, &polylight::ShadingOptions::default());
+    let b = render_cpu(&parse(&meshed).unwrap(), w, h, &polylight::ShadingOptions::default());
     assert_eq!((a.non_finite_pixels, b.non_finite_pixels), (0, 0));
     let peak = a.image.pixels.iter().flatten().fold(0f32, |m, &c| m.max(c));
     assert!(peak > 0.0);

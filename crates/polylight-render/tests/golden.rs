@@ -99,7 +99,7 @@ fn every_scene_matches_its_golden_image() {
     for file in &files {
         let name = file.file_stem().unwrap().to_string_lossy().into_owned();
         let scene = Scene::load(file).unwrap_or_else(|e| panic!("{e}"));
-        let render = render_cpu(&scene, WIDTH, HEIGHT);
+        let render = render_cpu(&scene, WIDTH, HEIGHT, &polylight::ShadingOptions::default());
         assert_eq!(render.non_finite_pixels, 0, "{name}: non-finite pixels");
         let golden_path = golden_dir().join(format!("{name}.exr"));
         if bless {
@@ -138,7 +138,7 @@ fn every_scene_matches_its_golden_image() {
 #[test]
 fn a_changed_image_fails_the_comparison() {
     let scene = Scene::default_scene();
-    let image = render_cpu(&scene, 48, 27).image;
+    let image = render_cpu(&scene, 48, 27, &polylight::ShadingOptions::default()).image;
     let mut brighter = image.clone();
     for p in &mut brighter.pixels {
         for c in p {
@@ -155,7 +155,7 @@ fn a_changed_image_fails_the_comparison() {
 /// The f16 round trip alone stays inside the tolerance (so the tolerance is not too tight).
 #[test]
 fn the_golden_format_round_trips_within_tolerance() {
-    let image = render_cpu(&Scene::default_scene(), 48, 27).image;
+    let image = render_cpu(&Scene::default_scene(), 48, 27, &polylight::ShadingOptions::default()).image;
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("round_trip.exr");
     write_golden(&path, &image);

@@ -6,7 +6,7 @@ use polylight::SpecularMode;
 use polylight::polygon::form_factor;
 use polylight::{ShadingFrame, Sides};
 use polylight_reference::{Query, specular_mis};
-use polylight_render::cpu::render_cpu_scalar_with;
+use polylight_render::cpu::render_cpu_f64;
 use polylight_render::reference_render::{SIGNIFICANT_FRACTION, Terms, luminance, mean_luminance};
 use polylight_render::{
     CameraRays, HdrImage, ReferenceRender, ReferenceSettings, Scene, SceneGeometry, render_cpu, render_reference,
@@ -297,7 +297,7 @@ fn ltc_against_reference(width: u32, height: u32, spp: u32, shadow_spp: u32) -> 
     let base = ReferenceSettings { width, height, samples_per_pixel: spp, ..ReferenceSettings::default() };
     let reference = render_reference(&scene, &base, |_| {}).unwrap();
     assert_eq!((reference.non_finite_samples, reference.light_failures), (0, 0));
-    let ltc = render_cpu(&scene, width, height);
+    let ltc = render_cpu(&scene, width, height, &polylight::ShadingOptions::default());
     let pixels = significant(&reference.mean);
     let rel = relative_errors(&ltc.image, &reference.mean);
     let (mean, p90) = mean_p90(pick(&rel, &pixels));
@@ -313,7 +313,12 @@ fn ltc_against_reference(width: u32, height: u32, spp: u32, shadow_spp: u32) -> 
         })
         .collect();
     let (noise_mean, noise_p90) = mean_p90(noise);
-    let per_light = render_cpu_scalar_with(&scene, width, height, SpecularMode::PER_LIGHT);
+    let per_light = render_cpu_f64(
+        &scene,
+        width,
+        height,
+        &polylight::ShadingOptions::default().with_specular(SpecularMode::PER_LIGHT).unwrap(),
+    );
     assert_eq!(per_light.non_finite_pixels, 0);
     let (per_light_mean, per_light_p90) = mean_p90(pick(&relative_errors(&per_light.image, &reference.mean), &pixels));
     eprintln!("per-light specular (f64 renderer): relative error mean {per_light_mean:.4}, p90 {per_light_p90:.4}");
@@ -443,7 +448,7 @@ fn shapes_against_reference(width: u32, height: u32, spp: u32) -> Vec<(String, f
         let settings = ReferenceSettings { width, height, samples_per_pixel, ..ReferenceSettings::default() };
         let reference = render_reference(&scene, &settings, |_| {}).unwrap();
         assert_eq!((reference.non_finite_samples, reference.light_failures), (0, 0));
-        let ltc = render_cpu(&scene, width, height);
+        let ltc = render_cpu(&scene, width, height, &polylight::ShadingOptions::default());
         assert_eq!(ltc.non_finite_pixels, 0);
         let pixels = significant(&reference.mean);
         let rel = pick(&relative_errors(&ltc.image, &reference.mean), &pixels);

@@ -224,7 +224,9 @@ fn shape_row_matches_the_scalar_shading() {
             shade_shape_row(&hits, eye, &tables, &materials, &lights, &mut out);
             for (k, hit) in hits.iter().enumerate() {
                 let want = DVec3::splat(0.25)
-                    + hit.as_ref().map_or(DVec3::ZERO, |h| shade_point_scalar_only(&scene, LtcTable::ggx(), h, eye));
+                    + hit.as_ref().map_or(DVec3::ZERO, |h| {
+                        shade_point_scalar_only(&scene, &polylight::ShadingOptions::default(), h, eye)
+                    });
                 let err = (out[k] - want).abs().max_element();
                 let tol = TOL * (want - DVec3::splat(0.25)).abs().max_element() + 1e-12;
                 assert!(err <= tol, "row of {len}, point {k} ({hit:?}): lanes {} vs scalar {want}", out[k]);

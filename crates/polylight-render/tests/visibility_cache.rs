@@ -17,9 +17,12 @@ fn scene(name: &str) -> Scene {
 /// were reused exactly when `expect_reuse`; then gives the image back to the cache filled with
 /// NaN, so the next render must overwrite every pixel of it (or, at another size, ignore it).
 fn check(cache: &mut VisibilityCache, scene: &Scene, size: (u32, u32), expect_reuse: bool, what: &str) {
-    let mut got = render_cpu_reusing(scene, size.0, size.1, cache);
+    let mut got = render_cpu_reusing(scene, size.0, size.1, &polylight::ShadingOptions::default(), cache);
     assert_eq!(cache.reused(), expect_reuse, "{what}: reused {}", cache.reused());
-    assert!(got == render_cpu(scene, size.0, size.1), "{what}: the image is not render_cpu's");
+    assert!(
+        got == render_cpu(scene, size.0, size.1, &polylight::ShadingOptions::default()),
+        "{what}: the image is not render_cpu's"
+    );
     got.image.pixels.fill([f32::NAN; 3]);
     cache.recycle(got.image);
 }
@@ -82,8 +85,11 @@ fn recycled_images_are_overwritten_without_kernel_lights() {
     let mut cache = VisibilityCache::new();
     let pixels = vec![[f32::NAN; 3]; (SIZE.0 * (SIZE.1 + 1)) as usize];
     cache.recycle(HdrImage { width: SIZE.0, height: SIZE.1, pixels });
-    let got = render_cpu_reusing(&scene, SIZE.0, SIZE.1, &mut cache);
-    assert!(got == render_cpu(&scene, SIZE.0, SIZE.1), "an inconsistent recycled image was used");
+    let got = render_cpu_reusing(&scene, SIZE.0, SIZE.1, &polylight::ShadingOptions::default(), &mut cache);
+    assert!(
+        got == render_cpu(&scene, SIZE.0, SIZE.1, &polylight::ShadingOptions::default()),
+        "an inconsistent recycled image was used"
+    );
 }
 
 #[test]
@@ -103,7 +109,7 @@ fn an_empty_image_is_empty() {
     let mut cache = VisibilityCache::new();
     let scene = Scene::default_scene();
     for size in [(0, 0), (0, 5), (5, 0)] {
-        let render = render_cpu_reusing(&scene, size.0, size.1, &mut cache);
+        let render = render_cpu_reusing(&scene, size.0, size.1, &polylight::ShadingOptions::default(), &mut cache);
         assert_eq!(render.image.pixels.len(), 0, "{size:?}");
     }
 }

@@ -139,7 +139,12 @@ impl App {
     /// A viewer for `options` (the window opens when the event loop resumes).
     #[must_use]
     pub fn new(options: ViewerOptions) -> Self {
-        let session = Session::new(options.scene.clone());
+        let mut session = Session::new(options.scene.clone());
+        session.clipping = match options.shading.horizon() {
+            polylight::Horizon::Clip => Clipping::Exact,
+            polylight::Horizon::SphereApproximation => Clipping::Sphere,
+        };
+        session.specular = options.shading.specular();
         let panel = PanelState {
             screenshot_path: options.screenshot_path.display().to_string(),
             scene_path: options.save_path.display().to_string(),
@@ -235,7 +240,8 @@ impl App {
         };
         surface.configure(&device, &config);
         let gpu = GpuRenderer::from_device(&adapter, device.clone(), queue.clone())
-            .map_err(|e| ViewerError::NoAdapter(e.to_string()))?;
+            .map_err(|e| ViewerError::NoAdapter(e.to_string()))?
+            .with_shading(&self.options.shading);
         let info = adapter.get_info();
         self.stats.adapter = format!("{} ({:?})", info.name, info.backend);
         // A software adapter runs our CPU kernel's work several times slower than the kernel
@@ -385,6 +391,25 @@ impl App {
             .map_err(|e| format!("writing {}: {e}", path.display()))
     }
 
+    /// The options the LTC view is shaded with now: the viewer's table, the session's horizon
+    /// treatment and specular mode. A per-light mode the table cannot take (another BRDF's
+    /// table) is refused with a message and the table's specular shades instead.
+    fn shading(&mut self) -> polylight::ShadingOptions {
+        let horizon = match self.session.clipping {
+            Clipping::Exact => polylight::Horizon::Clip,
+            Clipping::Sphere => polylight::Horizon::SphereApproximation,
+        };
+        let base = self.options.shading.clone().with_horizon(horizon);
+        match base.clone().with_specular(self.session.specular) {
+            Ok(shading) => shading,
+            Err(e) => {
+                eprintln!("polylight view: {e}");
+                self.session.specular = polylight::SpecularMode::TABLE;
+                base
+            }
+        }
+    }
+
     /// Re-renders LTC if the view changed (or a bench forces it); returns its time. The
     /// frame is prepared once per window size and scene shape; a camera, light or material
     /// change is a few buffer writes, and the image stays on the device.
@@ -396,10 +421,7 @@ impl App {
         }
         let start = Instant::now();
         let scene = self.session.scene_for_render();
-        let horizon = match self.session.clipping {
-            Clipping::Exact => polylight::Horizon::Clip,
-            Clipping::Sphere => polylight::Horizon::SphereApproximation,
-        };
+        let shading = self.shading();
         if self.session.backend == LtcBackend::Cpu {
             let gfx = self.gfx.as_mut().ok_or_else(|| ViewerError::Start("no window".into()))?;
             if force {
@@ -411,13 +433,12 @@ impl App {
                 self.visibility.recycle(old);
             }
             // Per light (exact clipping only) the f32 kernel has no such mode: the f64 renderer.
-            let per_light =
-                self.session.specular != polylight::SpecularMode::TABLE && horizon == polylight::Horizon::Clip;
+            let per_light = shading.polygon_specular() != polylight::SpecularMode::TABLE;
             let render = if per_light {
                 self.visibility.clear();
-                polylight_render::cpu::render_cpu_scalar_with(&scene, w, h, self.session.specular)
+                polylight_render::render_cpu_f64(&scene, w, h, &shading)
             } else {
-                polylight_render::render_cpu_reusing_with(&scene, w, h, &mut self.visibility, horizon)
+                polylight_render::render_cpu_reusing(&scene, w, h, &shading, &mut self.visibility)
             };
             if gfx.finished.is_some() {
                 self.ltc_upload_pending = true;
@@ -454,8 +475,8 @@ impl App {
             self.ltc_frame = Some(frame);
         }
         let frame = self.ltc_frame.as_mut().ok_or_else(|| ViewerError::Start("no frame".into()))?;
-        frame.set_horizon(horizon);
-        frame.set_specular(self.session.specular);
+        frame.set_horizon(shading.horizon());
+        frame.set_specular(shading.specular());
         frame.draw().map_err(err)?;
         Ok(Some(self.ltc_done(key, start)))
     }

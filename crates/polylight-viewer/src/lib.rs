@@ -69,6 +69,9 @@ pub struct ViewerOptions {
     /// Which processor shades the LTC view at start; `None` picks the CPU kernel when the
     /// window's adapter is a software one (lavapipe, WARP), the GPU otherwise.
     pub backend: Option<session::LtcBackend>,
+    /// The LTC table both backends shade with, and the horizon treatment and specular mode the
+    /// session starts in (the panel and the script change those two).
+    pub shading: polylight::ShadingOptions,
 }
 
 impl ViewerOptions {
@@ -84,6 +87,7 @@ impl ViewerOptions {
             scene_dir: None,
             screenshot_path: PathBuf::from("polylight_view.png"),
             backend: None,
+            shading: polylight::ShadingOptions::default(),
         }
     }
 }

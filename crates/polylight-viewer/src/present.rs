@@ -278,8 +278,8 @@ impl Presenter {
 }
 
 /// Writes `image` (RGB f32) into an Rgba32Float texture of its size, through `texels`. The
-/// texels are filled on all threads into memory kept from the last upload (1280x720: a fresh
-/// buffer filled on one thread took 3.5 ms a frame).
+/// texels are filled on all threads into memory kept from the last upload: a fresh buffer
+/// filled on one thread costs a noticeable part of a frame (`docs/performance.md`, "Viewer").
 fn write(queue: &wgpu::Queue, texture: &wgpu::Texture, image: &HdrImage, texels: &mut Vec<[f32; 4]>) {
     texels.resize(image.pixels.len(), [0.0; 4]);
     texels.par_iter_mut().zip(&image.pixels).for_each(|(t, p)| *t = [p[0], p[1], p[2], 1.0]);

@@ -50,7 +50,7 @@ pub enum LtcBackend {
     /// device.
     #[default]
     Gpu,
-    /// The CPU renderer's SIMD kernel (`polylight_render::render_cpu_with`, either horizon
+    /// The CPU renderer's SIMD kernel (`polylight_render::render_cpu`, either horizon
     /// treatment), uploaded as a texture: several times faster than a software adapter such as
     /// lavapipe.
     Cpu,

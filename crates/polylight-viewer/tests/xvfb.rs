@@ -3,7 +3,7 @@
 //! LTC shading to the CPU, takes a second one, a shot of the window, a third screenshot with the
 //! sphere approximation and saves the scene. The first screenshot must match `polylight_gpu`'s
 //! headless render of the saved scene, the second and the window `render_cpu`'s, the third
-//! `render_cpu_with(.., SphereApproximation)`'s, all tonemapped by `polylight_render::image_out`,
+//! `render_cpu(.., SphereApproximation)`'s, all tonemapped by `polylight_render::image_out`,
 //! to one 8-bit step.
 //!
 //! Skips (with a message) without Xvfb or an adapter; with `POLYLIGHT_REQUIRE_GPU=1` those
@@ -13,7 +13,7 @@ use glam::DVec3;
 use polylight::{Horizon, SpecularMode};
 use polylight_gpu::GpuRenderer;
 use polylight_render::image_out::tonemap_to_srgb8;
-use polylight_render::{Scene, ShapeLight, render_cpu, render_cpu_with};
+use polylight_render::{Scene, ShapeLight, render_cpu};
 use polylight_viewer::light_edit::centroid;
 use polylight_viewer::orbit::OrbitCamera;
 use polylight_viewer::session::LtcBackend;
@@ -249,7 +249,10 @@ fn check(
     }
     // The CPU-shaded view: the same present pass over `render_cpu`'s radiance.
     let (cw, ch, got_cpu) = load_png(shot_cpu)?;
-    let want_cpu = tonemap_to_srgb8(&render_cpu(&edited, cw, ch).image, edited.camera.exposure_ev);
+    let want_cpu = tonemap_to_srgb8(
+        &render_cpu(&edited, cw, ch, &polylight::ShadingOptions::default()).image,
+        edited.camera.exposure_ev,
+    );
     let (max, bad) = steps(&got_cpu, &want_cpu);
     if (cw, ch) != SIZE || max > 1 {
         return Err(fail(format!(
@@ -265,14 +268,15 @@ fn check(
             "the window ({ww}x{wh}) differs from render_cpu by up to {max} steps ({bad} channels > 1)"
         )));
     }
-    // The sphere approximation on the CPU: `render_cpu_with`'s image, and not the exact one.
+    // The sphere approximation on the CPU: `render_cpu`'s image, and not the exact one.
     let (sw, sh, got_sphere) = load_png(shot_sphere)?;
-    let sphere = render_cpu_with(&edited, sw, sh, Horizon::SphereApproximation);
+    let sphere =
+        render_cpu(&edited, sw, sh, &polylight::ShadingOptions::default().with_horizon(Horizon::SphereApproximation));
     let want_sphere = tonemap_to_srgb8(&sphere.image, edited.camera.exposure_ev);
     let (max, bad) = steps(&got_sphere, &want_sphere);
     if (sw, sh) != SIZE || max > 1 {
         return Err(fail(format!(
-            "the CPU sphere-mode screenshot ({sw}x{sh}) differs from render_cpu_with by up to {max} steps ({bad} channels > 1)"
+            "the CPU sphere-mode screenshot ({sw}x{sh}) differs from render_cpu by up to {max} steps ({bad} channels > 1)"
         )));
     }
     if want_sphere != want_cpu && got_sphere == got_cpu {
@@ -280,8 +284,11 @@ fn check(
     }
     // Per-light specular on the GPU: the headless renderer's image in that mode, not the table's.
     let (pw, ph, got_per_light) = load_png(shot_per_light)?;
-    let per_light =
-        gpu.clone().with_specular(SpecularMode::PER_LIGHT).render(&edited, pw, ph).map_err(|e| fail(e.to_string()))?;
+    let per_light = gpu
+        .clone()
+        .with_shading(&polylight::ShadingOptions::default().with_specular(SpecularMode::PER_LIGHT).unwrap())
+        .render(&edited, pw, ph)
+        .map_err(|e| fail(e.to_string()))?;
     let want_per_light = tonemap_to_srgb8(&per_light, edited.camera.exposure_ev);
     let (max, bad) = steps(&got_per_light, &want_per_light);
     if (pw, ph) != SIZE || max > 1 {

@@ -23,6 +23,12 @@
 //!   `sqrt(1 - cos theta_V)` (rows), storing `M^-1` normalised by its middle element in the
 //!   frame `(T1, T2, N)`, `norm` and `fresnel`: the layout engines read. See [`table`].
 //!
+//! ## One shading description
+//! [`ShadingOptions`] holds what every renderer shades with: the table (the shipped one or
+//! any fitted or loaded [`LtcTable`]), the horizon treatment ([`Horizon`]) and the specular
+//! mode ([`SpecularMode`]). `polylight-render`'s CPU renderer, `polylight-gpu`'s renderer, the
+//! viewer and `polylight eval` take it.
+//!
 //! ## Totality
 //! The math is total: degenerate input gives a documented finite result (a light whose plane
 //! contains the shading point gives 0, a one-sided light seen from behind gives 0, a light
@@ -38,6 +44,7 @@ pub mod ltc;
 pub mod per_light;
 pub mod polygon;
 pub mod shade;
+pub mod shading_options;
 pub mod shape;
 pub mod table;
 pub mod texture;
@@ -47,5 +54,6 @@ pub use ltc::Ltc;
 pub use per_light::{Fresnel, LightTerms, LobeShape, PerLightLobe, SpecularMode, specular_with};
 pub use polygon::{Polygon, PolygonError, Sides};
 pub use shade::{Horizon, Shading, SpecularLobe, shade, shade_with};
+pub use shading_options::{ShadingOptions, ShadingOptionsError};
 pub use shape::{Ellipse, Shape, ShapeError, Sphere, Tube, shade_shape};
 pub use table::{LtcTable, TableEntry};

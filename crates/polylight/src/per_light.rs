@@ -26,12 +26,11 @@
 //! w_light`, the ratio as `t + (1 - t) r` with `t = s^(1/3)`. So a light holding all of the lobe
 //! shades exactly as the table does (whose totals are exact), and a small light gets the true
 //! BRDF at its direction (`s -> 0`, exact in the limit). The blends are heuristics measured
-//! against the Monte Carlo ground truth in `polylight-validation` (`tests/accuracy.rs`). For the
-//! ratio, exponents 0.25 to 1 on `s` were measured on two config sets: a larger exponent trusts
-//! the point ratio over more of the light (lower medians, 0.72% at 1/2 against 1.11% at 1/3 on
-//! the first set) and a smaller one less (p90 about the same, 12-14%); 1/3 kept every bucket of
-//! both sets below the published table's error in the same mode, 0.4 and 1/2 each left one
-//! bucket at 1.03-1.04x.
+//! against the Monte Carlo ground truth in `polylight-validation` (`tests/accuracy.rs`, the
+//! `accuracy_cached` example). For the ratio, a larger exponent on `s` trusts the point ratio
+//! over more of the light (lower medians), a smaller one less; 1/3 is the one that keeps every
+//! bucket of both config sets below the published table's error in the same mode (the
+//! exponents compared and their figures are in `docs/accuracy.md`).
 //!
 //! Costs over the table's shading: one 3x3 product, a normalisation and the Schlick weight per
 //! light; the ratio adds one GGX evaluation and one LTC density. The integral is the same.

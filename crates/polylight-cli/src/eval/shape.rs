@@ -130,7 +130,7 @@ fn local(frame: &ShadingFrame, p: DVec3, scale: f64) -> DVec3 {
     frame.to_local(p / scale)
 }
 
-impl Evaluator<'_> {
+impl Evaluator {
     /// Shades a shape light: to the shading frame (positions and lengths scaled together when
     /// they are extreme, as polygons are), core validation, LTC, reference.
     pub(super) fn shape(
@@ -179,7 +179,7 @@ impl Evaluator<'_> {
             }
         };
         let view = frame.local_view();
-        let shading = polylight::shade_shape(self.table, query.alpha, query.f0, view, &shape);
+        let shading = polylight::shade_shape(self.shading.table(), query.alpha, query.f0, view, &shape);
         let reference = match self.reference {
             None => None,
             Some(settings) => {

@@ -33,8 +33,9 @@ use polylight::polygon::MAX_VERTICES;
 /// caller's target features apply (the AVX2 path of [`super::dispatch`]).
 ///
 /// `CLIPLESS` compiles in the sphere approximation for lights that ask for it
-/// ([`KernelLight::horizon`]); without it every light is clipped, and the exact path's code is
-/// what it was (the clipless branch in the light loop cost the exact frame 4%).
+/// ([`KernelLight::horizon`]); without it every light is clipped and the exact path carries no
+/// clipless branch in its light loop (a run-time branch there slows the exact frame; see
+/// `cargo bench -p polylight-render --bench frame` and `docs/performance.md`).
 #[inline(always)]
 pub fn shade_gbuffer_lanes<L: Lane, const CLIPLESS: bool>(
     gbuffer: &GBuffer,
@@ -209,7 +210,7 @@ fn clipped<L: Lane>(
 
 /// Both integrals (diffuse, specular) of a light by the sphere approximation ([`sphere_integrals`]) in the lanes
 /// that see some vertex above the horizon (zero elsewhere; `None` when none does), as
-/// `cpu::shade_point_with(.., Horizon::SphereApproximation)` computes them.
+/// `cpu::shade_point(.., Horizon::SphereApproximation)` computes them.
 #[inline(always)]
 fn sphere_approximation<L: Lane>(
     frame: &Frame<L>,
@@ -272,8 +273,9 @@ fn horizon_masks<L: Lane>(local: &[V3<L>]) -> (L, L) {
 
 /// Lights whose every pixel of a group of 8 is within `FAR` times their radius of their
 /// centroid take [`integrals_near`]; the others [`integrals_far`]. Nearer, the near form's
-/// `2^-24 (d / s)^2` is below `2^-24 FAR^2` (1.5e-5), for 0.82-0.85x the far form's time
-/// (`shade_1080p/quads_16`). Decided per aligned group of 8 pixels, not per chunk, so that a
+/// `2^-24 (d / s)^2` is below `2^-24 FAR^2` (1.5e-5), and the near form is the cheaper one
+/// (`cargo bench -p polylight-render --bench frame -- shade_1080p/quads_16`; figures in
+/// `docs/performance.md`). Decided per aligned group of 8 pixels, not per chunk, so that a
 /// pixel's form, and its bits, do not depend on the lane width.
 const FAR: f32 = 16.0;
 
@@ -370,10 +372,11 @@ fn above_horizon_near<L: Lane, const N: usize>(vertices: &[V3<L>], m_inv: [L; 4]
 /// distance `d`) cancel to a sum of order `(s / d)^2`; a vertex's rounding (`2^-24 d`) moves
 /// a term by `2^-24 s / d` when its cross product is taken with the edge vector
 /// ([`edge_z_along`]), so the sum keeps a relative error of about `2^-24 d / s`. From two
-/// rounded unit vectors, as [`integrals_near`] does, it is `2^-24 (d / s)^2`: 1% for the `tiny`
-/// scene's 2 cm light 1.5 m away, up to 5.6e-2 in `tests/cpu.rs`
-/// (`small_far_lights_keep_their_relative_accuracy`). Lanes where the light crosses the
-/// horizon still take the clipped unit-vector form ([`crossing_horizon`]).
+/// rounded unit vectors, as [`integrals_near`] does, it is `2^-24 (d / s)^2`, about 1% for a
+/// 2 cm light 1.5 m away. `tests/cpu.rs` (`small_far_lights_keep_their_relative_accuracy`) and
+/// the `kernel_accuracy` example measure both forms (figures in `docs/accuracy.md`). Lanes
+/// where the light crosses the horizon still take the clipped unit-vector form
+/// ([`crossing_horizon`]).
 #[inline(always)]
 fn integrals_far<L: Lane, const N: usize>(
     frame: &Frame<L>,

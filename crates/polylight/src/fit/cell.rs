@@ -107,25 +107,21 @@ impl Default for CellFitSettings {
 pub use crate::ltc::horizon_mass;
 
 /// Views more grazing than this (about 70 degrees) fit with twice the metric's directions per
-/// axis. Measured with the validation crate: at 32x32 + 16x16 directions the stage-2 tilt
-/// over-fitted quadrature error there (bucket median 1.15x the published table's at alpha
-/// 0.1-0.4 beyond 80 degrees, 0.97x with 64x64 + 32x32); elsewhere more directions changed
-/// nothing.
+/// axis: with fewer, the stage-2 tilt fits the quadrature error of these thin lobes; elsewhere
+/// more directions change nothing. Measured by `polylight-validation`'s `accuracy_cached`
+/// example (figures in `docs/accuracy.md`, "Fitter choices").
 pub const GRAZING_COS: f64 = 0.34;
 
 /// Below this alpha, and away from grazing (views up to [`TILT_NARROW_COS`]), the tilt stays 0:
 /// such narrow lobes are nearly symmetric about their average direction and the tilt only fits
-/// quadrature error (measured: p90 relative error 1.27x the published table's for alpha < 0.1
-/// below 60 degrees with the tilt, 0.93x without).
+/// quadrature error (`accuracy_cached`; figures in `docs/accuracy.md`).
 pub const TILT_ALPHA_MIN: f64 = 0.1;
 
 /// Narrow lobes ([`TILT_ALPHA_MIN`]) get the tilt for views more grazing than this (about 65
-/// degrees). Measured with `polylight-validation`'s `accuracy_cached` example on two config
-/// sets (seeds 1 and 2, 1440 configs each), ratio to the published table, alpha < 0.1 at
-/// 60-80 degrees: with the threshold at [`GRAZING_COS`] (70 degrees) median 1.04 and p90 0.71
-/// over both sets, at 0.42 median 0.97 and p90 0.63, every other bucket unchanged; at 0.5
-/// (60 degrees) the rows interpolated by views just below 60 degrees lose (alpha < 0.1 below
-/// 60 degrees p90 0.96x to 1.05x on seed 1).
+/// degrees): late enough that the rows interpolated by views just below 60 degrees keep the
+/// untilted fit, early enough to help the 60-80 degree buckets (a threshold at [`GRAZING_COS`]
+/// helps them less). Chosen with `polylight-validation`'s `accuracy_cached` example on two
+/// config sets (seeds 1 and 2); figures in `docs/accuracy.md`, "Fitter choices".
 pub const TILT_NARROW_COS: f64 = 0.42;
 
 /// Fits the LTC of the GGX lobe `alpha` at `cos_theta` (view `(sin, 0, cos)`), starting from
