@@ -4,7 +4,7 @@ use crate::error::GpuError;
 use crate::gpu_types::{FrameUniform, SceneData, horizon_code_of};
 use crate::light_texture::TexturedBuffers;
 use crate::renderer::{DEPTH_FORMAT, FLOAT_TARGET, GpuRenderer, OBJECT_TARGET, ShadeVariant};
-use polylight_render::{HdrImage, Scene};
+use polylight_scene::{HdrImage, Scene};
 use wgpu::util::DeviceExt;
 
 /// Bytes per pixel of the radiance target (Rgba32Float).

@@ -9,7 +9,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{DAffine3, DMat3, DVec3};
 use polylight::brdf::Ggx;
 use polylight::polygon::MAX_VERTICES;
-use polylight_render::{Camera, Light, Material, Scene, Shape};
+use polylight_scene::{Camera, Light, Material, Scene, Shape};
 
 /// WGSL `Frame`: the pinhole camera of `polylight_render::CameraRays` and the light count.
 #[repr(C)]
@@ -131,7 +131,7 @@ pub struct ObjectData {
     pub pad: [u32; 2],
 }
 
-/// WGSL `Material`: `polylight_render::Material` as the shading needs it.
+/// WGSL `Material`: `polylight_scene::Material` as the shading needs it.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct MaterialData {
@@ -299,7 +299,7 @@ pub struct ShapeLightData {
 }
 
 impl ShapeLightData {
-    /// From a validated world-space shape and its radiance (what `polylight_render`'s scene
+    /// From a validated world-space shape and its radiance (what `polylight_scene`'s scene
     /// shape light holds).
     #[must_use]
     pub fn new(shape: &polylight::shape::Shape, radiance: DVec3) -> Self {
@@ -462,7 +462,7 @@ impl SceneData {
 /// geometric normal (f64 cross product). Out-of-range indices (which the scene loader rejects)
 /// are skipped rather than panicking.
 fn push_mesh(
-    mesh: &polylight_render::TriangleMesh,
+    mesh: &polylight_scene::TriangleMesh,
     m: &DAffine3,
     normal_to_world: &DMat3,
     push: &mut impl FnMut(DVec3, DVec3, DVec3),

@@ -2,7 +2,7 @@
 //!
 //! A headless renderer of polylight scenes on any wgpu adapter (Vulkan, Metal, DX12, GL; on a
 //! machine without a GPU, Mesa's llvmpipe/lavapipe): [`GpuRenderer::new`] opens the adapter,
-//! [`GpuRenderer::render`] returns the same linear HDR [`polylight_render::HdrImage`] as
+//! [`GpuRenderer::render`] returns the same linear HDR [`polylight_scene::HdrImage`] as
 //! `polylight_render::render_cpu` (row-major from the top-left pixel, pixel-centre pinhole
 //! rays), computed with the same math as `polylight_render::shade_point` in f32.
 //!

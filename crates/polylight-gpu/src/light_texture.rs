@@ -22,7 +22,7 @@ use crate::error::GpuError;
 use crate::gpu_types::LightData;
 use bytemuck::{Pod, Zeroable};
 use polylight::texture::{BORDER, MAX_LEVELS, PrefilteredTexture};
-use polylight_render::{Light, Scene};
+use polylight_scene::{Light, Scene};
 use std::sync::Arc;
 use wgpu::util::DeviceExt;
 

@@ -6,7 +6,7 @@ use crate::gpu_types::{FrameUniform, Vertex, horizon_code};
 use crate::shaders::{SHADE_OVERRIDES, SHADE_WGSL, VISIBILITY_WGSL};
 use crate::table::{TableFormat, table_bytes};
 use polylight::{Fresnel, Horizon, LobeShape, LtcTable, SpecularMode};
-use polylight_render::{HdrImage, Scene};
+use polylight_scene::{HdrImage, Scene};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 

@@ -2,7 +2,7 @@
 //! lights land where their transform says, and every bad input names file, line and field.
 
 use glam::DVec3;
-use polylight_render::{Scene, SceneError, Shape};
+use polylight_scene::{Scene, SceneError, Shape};
 use std::path::{Path, PathBuf};
 
 fn scenes_dir() -> PathBuf {
@@ -58,7 +58,7 @@ fn every_scene_in_the_folder_parses_and_validates() {
             // Every one-sided light shines on something: some object's origin is on its lit side.
             for (i, light) in scene.lights.iter().enumerate().filter(|(_, l)| !l.two_sided) {
                 let centroid = light.vertices.iter().sum::<DVec3>() / light.vertices.len() as f64;
-                let lit = |o: &polylight_render::Object| (o.transform.translation - centroid).dot(light.normal()) > 0.0;
+                let lit = |o: &polylight_scene::Object| (o.transform.translation - centroid).dot(light.normal()) > 0.0;
                 assert!(scene.objects.iter().any(lit), "{}: light[{i}] faces away from every object", path.display());
             }
             count += 1;

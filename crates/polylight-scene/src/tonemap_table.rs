@@ -13,7 +13,7 @@
 //! searched in `first`. Zero is the first bucket's start (a miss, the commonest value of all,
 //! costs a lookup, not the formula); negative, infinite and NaN inputs take the formula.
 
-use crate::image_out::{aces_fitted, srgb_oetf};
+use crate::tonemap::{aces_fitted, srgb_oetf};
 
 /// Bucket index = `bits >> SHIFT`: 8 mantissa bits, so a bucket spans 0.4 % of its value,
 /// less than the closest two thresholds (1.4 % apart at 0 EV), and one comparison usually
