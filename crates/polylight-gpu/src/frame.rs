@@ -1,7 +1,7 @@
 //! [`GpuFrame`]: one scene uploaded at one image size, drawn and read back.
 
 use crate::error::GpuError;
-use crate::gpu_types::{FrameUniform, SceneData, horizon_code_of};
+use crate::gpu_types::{FrameUniform, SceneData, horizon_code_of, non_empty};
 use crate::light_texture::TexturedBuffers;
 use crate::renderer::{DEPTH_FORMAT, FLOAT_TARGET, GpuRenderer, OBJECT_TARGET, ShadeVariant};
 use polylight_scene::{HdrImage, Scene};
@@ -79,6 +79,28 @@ fn storage_buffer<T: bytemuck::Pod>(device: &wgpu::Device, label: &str, items: &
         contents: &non_empty(items),
         usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
     })
+}
+
+// Rendering through a frame: here rather than in renderer.rs, so that the renderer module does
+// not import the frame module (a frame holds a renderer).
+impl GpuRenderer {
+    /// Renders `scene` at `width x height`: linear HDR radiance with the layout of
+    /// `polylight_render::render_cpu` (row-major from the top-left pixel).
+    pub fn render(&self, scene: &Scene, width: u32, height: u32) -> Result<HdrImage, GpuError> {
+        Ok(self.render_detailed(scene, width, height)?.image)
+    }
+
+    /// [`GpuRenderer::render`] with the hit object of every pixel and the count of
+    /// non-finite pixels.
+    pub fn render_detailed(&self, scene: &Scene, width: u32, height: u32) -> Result<GpuRender, GpuError> {
+        self.prepare(scene, width, height)?.draw_and_read_back()
+    }
+
+    /// Uploads `scene` and allocates the targets for `width x height`, ready to draw
+    /// repeatedly (what the benchmarks time).
+    pub fn prepare(&self, scene: &Scene, width: u32, height: u32) -> Result<GpuFrame, GpuError> {
+        GpuFrame::new(self, scene, width, height)
+    }
 }
 
 impl GpuFrame {
@@ -550,9 +572,4 @@ fn decode(bytes: &[u8], width: u32, height: u32, padded_row: u32) -> GpuRender {
         }
     }
     GpuRender { image, objects, non_finite_pixels }
-}
-
-/// The bytes of `items`, or of one zeroed item when there are none.
-pub(crate) fn non_empty<T: bytemuck::Pod>(items: &[T]) -> Vec<u8> {
-    if items.is_empty() { vec![0; std::mem::size_of::<T>()] } else { bytemuck::cast_slice(items).to_vec() }
 }

@@ -439,7 +439,7 @@ impl SceneData {
                     .lights
                     .iter()
                     // Textured quads have their own buffer (light_texture.rs).
-                    .filter(|l| crate::light_texture::light_texture(l).is_none())
+                    .filter(|l| l.texture.is_none())
                     .map(LightData::new)
                     .collect();
                 lights.sort_by_key(|l| l.convex == 0);
@@ -493,4 +493,9 @@ fn columns(m: DMat3) -> [[f32; 4]; 3] {
         let c = c.as_vec3();
         [c.x, c.y, c.z, 0.0]
     })
+}
+
+/// The bytes of `items`, or of one zeroed item when there are none.
+pub(crate) fn non_empty<T: bytemuck::Pod>(items: &[T]) -> Vec<u8> {
+    if items.is_empty() { vec![0; std::mem::size_of::<T>()] } else { bytemuck::cast_slice(items).to_vec() }
 }

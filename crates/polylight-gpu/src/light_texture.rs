@@ -19,7 +19,7 @@
 //! untextured light loops.
 
 use crate::error::GpuError;
-use crate::gpu_types::LightData;
+use crate::gpu_types::{LightData, non_empty};
 use bytemuck::{Pod, Zeroable};
 use polylight::texture::{BORDER, MAX_LEVELS, PrefilteredTexture};
 use polylight_scene::{Light, Scene};
@@ -141,7 +141,7 @@ impl TexturedData {
     /// The texel buffer's bytes (one zero texel when there are no textures).
     #[must_use]
     pub fn texel_bytes(&self) -> Vec<u8> {
-        crate::frame::non_empty(&self.texels)
+        non_empty(&self.texels)
     }
 }
 

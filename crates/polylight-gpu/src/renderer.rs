@@ -1,12 +1,10 @@
 //! [`GpuRenderer`]: the device, the two pipelines and the uploaded LTC table.
 
 use crate::error::GpuError;
-use crate::frame::{GpuFrame, GpuRender};
 use crate::gpu_types::{FrameUniform, Vertex, horizon_code};
 use crate::shaders::{SHADE_OVERRIDES, SHADE_WGSL, VISIBILITY_WGSL};
 use crate::table::{TableFormat, table_bytes};
 use polylight::{Fresnel, Horizon, LobeShape, LtcTable, SpecularMode};
-use polylight_scene::{HdrImage, Scene};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
@@ -167,7 +165,7 @@ impl GpuRenderer {
     /// true horizon, transform, clip again) or [`Horizon::SphereApproximation`] (the unclipped
     /// transformed polygon's vector form factor through the clipped-cap closed form, as
     /// `polylight::SpecularLobe::integrate_with` computes it). Applies to frames prepared after
-    /// the call; [`GpuFrame::set_horizon`] changes a prepared frame. Shape lights always use
+    /// the call; [`crate::GpuFrame::set_horizon`] changes a prepared frame. Shape lights always use
     /// their own horizon handling (`polylight::shape`).
     pub fn set_horizon(&mut self, horizon: Horizon) {
         self.horizon = horizon;
@@ -193,7 +191,7 @@ impl GpuRenderer {
     /// operations per light). Shape lights and textured quads keep the table's specular in
     /// every mode, as `polylight_render::cpu::shade_point_in` does, and so does the sphere
     /// approximation (it has no per-light form).
-    /// Applies to frames prepared after the call; [`GpuFrame::set_specular`] changes a prepared
+    /// Applies to frames prepared after the call; [`crate::GpuFrame::set_specular`] changes a prepared
     /// frame.
     pub fn set_specular(&mut self, specular: SpecularMode) {
         self.specular = specular;
@@ -216,24 +214,6 @@ impl GpuRenderer {
     #[must_use]
     pub fn table_format(&self) -> TableFormat {
         self.table_format
-    }
-
-    /// Renders `scene` at `width x height`: linear HDR radiance with the layout of
-    /// `polylight_render::render_cpu` (row-major from the top-left pixel).
-    pub fn render(&self, scene: &Scene, width: u32, height: u32) -> Result<HdrImage, GpuError> {
-        Ok(self.render_detailed(scene, width, height)?.image)
-    }
-
-    /// [`GpuRenderer::render`] with the hit object of every pixel and the count of
-    /// non-finite pixels.
-    pub fn render_detailed(&self, scene: &Scene, width: u32, height: u32) -> Result<GpuRender, GpuError> {
-        self.prepare(scene, width, height)?.draw_and_read_back()
-    }
-
-    /// Uploads `scene` and allocates the targets for `width x height`, ready to draw
-    /// repeatedly (what the benchmarks time).
-    pub fn prepare(&self, scene: &Scene, width: u32, height: u32) -> Result<GpuFrame, GpuError> {
-        GpuFrame::new(self, scene, width, height)
     }
 }
 
