@@ -4,9 +4,9 @@
 mod common;
 
 use common::TempDir;
-use polylight::fit::report::viridis::viridis_inverse;
 use polylight::fit::report::{Layout, Scale};
 use polylight::fit::{FitOptions, fit_table};
+use polylight::viridis::viridis_inverse;
 use std::process::Command;
 
 const MAPS: [&str; 5] = ["l1_distance", "polygon_error", "evaluations", "norm", "fresnel"];

@@ -52,19 +52,8 @@ fn srgb_eotf(v: vec3<f32>) -> vec3<f32> {
     return select(hi, lo, v <= vec3<f32>(0.04045));
 }
 
-// Viridis (van der Walt and Smith; viridisLite's viridis(9) stops, as polylight compare),
-// sRGB-encoded, linearly interpolated.
-fn viridis(t: f32) -> vec3<f32> {
-    var stops = array<vec3<f32>, 9>(
-        vec3<f32>(68.0, 1.0, 84.0), vec3<f32>(71.0, 45.0, 123.0), vec3<f32>(59.0, 82.0, 139.0),
-        vec3<f32>(44.0, 114.0, 142.0), vec3<f32>(33.0, 144.0, 140.0), vec3<f32>(39.0, 173.0, 129.0),
-        vec3<f32>(93.0, 200.0, 99.0), vec3<f32>(170.0, 220.0, 50.0), vec3<f32>(253.0, 231.0, 37.0),
-    );
-    let x = clamp(t, 0.0, 1.0) * 8.0;
-    let i = min(u32(floor(x)), 7u);
-    let f = x - f32(i);
-    return mix(stops[i], stops[i + 1u], f) / 255.0;
-}
+// fn viridis(t: f32) -> vec3<f32> (sRGB-encoded, t clamped to [0, 1]) is appended to this file
+// by src/present_shader.rs, generated from polylight::viridis::STOPS (polylight compare's map).
 
 @fragment
 fn fs_present(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {

@@ -37,6 +37,7 @@ pub mod orbit;
 pub mod panel;
 pub mod picking;
 pub mod present;
+pub mod present_shader;
 pub mod readback;
 pub mod reference_worker;
 pub mod scene_toml;

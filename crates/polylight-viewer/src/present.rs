@@ -94,7 +94,7 @@ impl Presenter {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("present.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../shaders/present.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(crate::present_shader::present_wgsl().into()),
         });
         let params = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("present params"),

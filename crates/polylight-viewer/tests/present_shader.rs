@@ -4,12 +4,10 @@
 
 use polylight_viewer::present::PresentUniform;
 
-const PRESENT_WGSL: &str = include_str!("../shaders/present.wgsl");
-
 #[test]
 fn every_present_pipeline_validates_and_translates() {
-    let module =
-        naga::front::wgsl::parse_str(PRESENT_WGSL).unwrap_or_else(|e| panic!("{}", e.emit_to_string(PRESENT_WGSL)));
+    let source = polylight_viewer::present_shader::present_wgsl();
+    let module = naga::front::wgsl::parse_str(&source).unwrap_or_else(|e| panic!("{}", e.emit_to_string(&source)));
     let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
         .validate(&module)
         .expect("present.wgsl validates");
@@ -29,7 +27,8 @@ fn every_present_pipeline_validates_and_translates() {
 
 #[test]
 fn params_match_the_shader_uniform() {
-    let module = naga::front::wgsl::parse_str(PRESENT_WGSL).expect("present.wgsl parses");
+    let module =
+        naga::front::wgsl::parse_str(&polylight_viewer::present_shader::present_wgsl()).expect("present.wgsl parses");
     let ty = module.types.iter().find(|(_, t)| t.name.as_deref() == Some("Params")).expect("struct Params").1;
     let naga::TypeInner::Struct { members, span } = &ty.inner else { panic!("Params is not a struct") };
     assert_eq!(*span as usize, size_of::<PresentUniform>(), "Params size");
@@ -43,4 +42,19 @@ fn params_match_the_shader_uniform() {
         let wgsl = offsets.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("no field {name} in Params"));
         assert_eq!(wgsl.1 as usize, offset, "offset of {name}");
     }
+}
+
+#[test]
+fn the_difference_modes_viridis_stops_are_the_rust_ones_exactly() {
+    let wgsl = polylight_viewer::present_shader::viridis_wgsl();
+    let stops: Vec<[f64; 3]> = wgsl
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("vec3<f32>(")?.strip_suffix("),"))
+        .map(|v| {
+            let c: Vec<f64> = v.split(", ").map(|x| x.parse().unwrap_or(f64::NAN)).collect();
+            [c[0], c[1], c[2]]
+        })
+        .collect();
+    assert_eq!(stops, polylight::viridis::STOPS);
+    assert!(!include_str!("../shaders/present.wgsl").contains("fn viridis"), "present.wgsl defines its own viridis");
 }

@@ -41,6 +41,7 @@ pub mod shade;
 pub mod shape;
 pub mod table;
 pub mod texture;
+pub mod viridis;
 
 pub use frame::{FrameError, ShadingFrame};
 pub use ltc::Ltc;

@@ -3,7 +3,6 @@
 
 pub mod font;
 pub mod heatmap;
-pub mod viridis;
 
 pub use heatmap::{CellMap, Layout, MapStats, Raster, Scale};
 

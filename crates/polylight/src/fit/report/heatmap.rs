@@ -4,7 +4,7 @@
 //! caller's business; the core crate does no image I/O.
 
 use super::font::{ADVANCE, GLYPH_HEIGHT, GLYPH_WIDTH, glyph, text_width};
-use super::viridis::viridis;
+use crate::viridis::viridis;
 
 /// How values map to the colour map's `[0, 1]`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -376,8 +376,8 @@ pub fn format_tick(v: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::super::viridis::viridis_inverse;
     use super::*;
+    use crate::viridis::viridis_inverse;
 
     fn map(scale: Scale) -> CellMap {
         let size = 16;

@@ -1,9 +1,12 @@
 //! The viridis colour map (van der Walt and Smith, matplotlib 2.0, 2015): perceptually uniform
-//! and readable in grey and by colour-blind readers.
+//! and readable in grey and by colour-blind readers. The one colour map of the workspace: the
+//! fit report's heat maps, `polylight compare`'s heat map and the viewer's difference mode
+//! (whose WGSL `viridis` is generated from [`STOPS`]) all draw with it.
 
-/// matplotlib's viridis at `s = 0, 0.1, ..., 1` (sRGB in [0, 1]); linear in between, which
-/// stays within about one 8-bit level of the 256-entry map.
-const STOPS: [[f64; 3]; 11] = [
+/// matplotlib's viridis (`matplotlib._cm_listed._viridis_data`, the 256-entry listed map) at
+/// `s = 0, 0.1, ..., 1`, sRGB-encoded in [0, 1]; linear in between, which stays within about
+/// one 8-bit level of the 256-entry map.
+pub const STOPS: [[f64; 3]; 11] = [
     [0.267004, 0.004874, 0.329415],
     [0.282623, 0.140926, 0.457517],
     [0.253935, 0.265254, 0.529983],
@@ -17,7 +20,8 @@ const STOPS: [[f64; 3]; 11] = [
     [0.993248, 0.906157, 0.143936],
 ];
 
-/// The colour of `s` in [0, 1] (clamped; NaN gives the low end), 8-bit sRGB.
+/// The colour of `s` in [0, 1] (clamped; NaN gives the low end), 8-bit sRGB: [`STOPS`]
+/// interpolated linearly, then rounded.
 #[must_use]
 pub fn viridis(s: f64) -> [u8; 3] {
     let s = if s.is_nan() { 0.0 } else { s.clamp(0.0, 1.0) };
