@@ -2,10 +2,10 @@
 //! reference), with an optional pass/fail threshold.
 
 mod heatmap;
-mod stats;
 
 use anyhow::{Result, bail};
-use polylight_render::image_in::read_linear_image;
+use polylight_scene::compare::{self as metric, CompareStats, EPS_FRACTION};
+use polylight_scene::image_in::read_linear_image;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -69,7 +69,7 @@ fn non_negative(s: &str) -> Result<f64, String> {
 #[derive(Serialize)]
 struct Report<'a> {
     #[serde(flatten)]
-    stats: &'a stats::Stats,
+    stats: &'a CompareStats,
     threshold: Option<f64>,
     passed: bool,
     heatmap: &'a Path,
@@ -95,9 +95,9 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
             b.height
         );
     }
-    let eps = stats::eps_for(&b);
-    let rel = stats::relative_errors(&a, &b, eps);
-    let stats = stats::compute(&a, &b, &rel, eps, args.k);
+    let eps = metric::reference_eps(&b.rgb);
+    let rel = metric::relative_errors(&a.rgb, &b.rgb, eps);
+    let stats = metric::compare((a.width, a.height), &a.rgb, &b.rgb, b.variance.as_deref(), &rel, eps, args.k);
     let heatmap = args.heatmap.clone().unwrap_or_else(|| default_heatmap(&args.a, &args.b));
     heatmap::write(&heatmap, a.width, a.height, &rel, args.heatmap_max)?;
     let passed = args.threshold.is_none_or(|t| stats.mean_rel <= t);
@@ -117,12 +117,11 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
     }
 }
 
-fn print_text(args: &CompareArgs, s: &stats::Stats, heatmap: &Path) {
+fn print_text(args: &CompareArgs, s: &CompareStats, heatmap: &Path) {
     println!("A: {}\nB: {} (reference)\nsize: {}x{}", args.a.display(), args.b.display(), s.width, s.height);
     println!(
         "relative error per pixel, mean over R, G, B of |a-b| / max(|b|, eps), eps = {:.3e} ({} x B's mean luminance):",
-        s.eps,
-        stats::EPS_FRACTION
+        s.eps, EPS_FRACTION
     );
     println!(
         "  mean    {:.6}\n  median  {:.6}\n  p90     {:.6}\n  p99     {:.6}",

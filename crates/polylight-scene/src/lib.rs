@@ -7,6 +7,8 @@
 //!   sRGB, [`tonemap`]), by extension; the PNG bytes from a per-exposure table ([`tonemap_table`]).
 //! - Reading images ([`image_in`]): PNG (sRGB) or EXR (linear, optional variance) into linear
 //!   RGB, for light textures and `polylight compare`.
+//! - Comparing images ([`compare`]): the per-pixel relative error and its statistics, the one
+//!   metric of `polylight compare`, the viewer's difference mode and the renderers' tests.
 //!
 //! The CPU renderer (`polylight-render`) and the GPU renderer (`polylight-gpu`) both read scenes
 //! from here, so that neither pulls in the other.
@@ -120,6 +122,7 @@
 //! light shape and a textured quad in `shapes.toml`)
 //! are examples; a test parses every one.
 
+pub mod compare;
 pub mod hdr_image;
 pub mod image_in;
 pub mod image_out;

@@ -19,6 +19,7 @@ use crate::session::{Action, Clipping, LtcBackend, Mode, Session};
 use glam::DVec3;
 use polylight_gpu::{GpuFrame, GpuRenderer};
 use polylight_render::{HdrImage, VisibilityCache};
+use polylight_scene::compare::{mean_relative_error, reference_eps};
 use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -519,9 +520,11 @@ impl App {
         self.worker.ensure(&self.session.scene_for_render(), self.session.revision, w, h);
         match self.worker.take() {
             Some(Ok(p)) => {
-                let eps = reference_eps(&p.mean);
+                // polylight compare's metric (polylight_scene::compare).
+                let eps = reference_eps(&p.mean.pixels);
                 self.reference_eps = eps as f32;
-                self.stats.mean_relative_error = self.ltc_image().map(|a| mean_relative_error(a, &p.mean, eps));
+                self.stats.mean_relative_error =
+                    self.ltc_image().map(|a| mean_relative_error(&a.pixels, &p.mean.pixels, eps));
                 self.stats.reference_stderr = Some(p.relative_stderr);
                 // The presenter drops a reference of another size than its LTC image.
                 self.upload_pending_ltc();
@@ -770,31 +773,6 @@ impl App {
         }
         Ok(())
     }
-}
-
-/// `polylight compare`'s denominator floor: 1e-3 of the reference's mean luminance
-/// (Rec. 709 weights), at least 1e-12.
-fn reference_eps(b: &HdrImage) -> f64 {
-    let lum: f64 =
-        b.pixels.iter().map(|p| 0.2126 * f64::from(p[0]) + 0.7152 * f64::from(p[1]) + 0.0722 * f64::from(p[2])).sum();
-    (1e-3 * lum / b.pixels.len().max(1) as f64).max(1e-12)
-}
-
-/// `polylight compare`'s mean relative error: the mean over pixels and R, G, B of
-/// `|a - b| / max(|b|, eps)`.
-fn mean_relative_error(a: &HdrImage, b: &HdrImage, eps: f64) -> f64 {
-    if a.pixels.len() != b.pixels.len() || a.pixels.is_empty() {
-        return f64::NAN;
-    }
-    let sum: f64 = a
-        .pixels
-        .iter()
-        .zip(&b.pixels)
-        .map(|(pa, pb)| {
-            (0..3).map(|c| f64::from((pa[c] - pb[c]).abs()) / f64::from(pb[c].abs()).max(eps)).sum::<f64>() / 3.0
-        })
-        .sum();
-    sum / a.pixels.len() as f64
 }
 
 impl ApplicationHandler for App {
