@@ -9,7 +9,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{DAffine3, DMat3, DVec3};
 use polylight::brdf::Ggx;
 use polylight::polygon::MAX_VERTICES;
-use polylight_scene::{Camera, Light, Material, Scene, Shape};
+use polylight_scene::{Camera, Light, Material, ObjectShape, Scene};
 
 /// WGSL `Frame`: the pinhole camera of `polylight_render::CameraRays` and the light count.
 #[repr(C)]
@@ -381,11 +381,11 @@ impl SceneData {
         let mut objects = Vec::with_capacity(scene.objects.len());
         let mut vertices = Vec::new();
         // Planes, boxes, spheres, meshes: the shading pass runs one loop per analytic shape.
-        let rank = |s: &Shape| match s {
-            Shape::Plane => 0,
-            Shape::Box => 1,
-            Shape::Sphere => 2,
-            Shape::Mesh(_) => 3,
+        let rank = |s: &ObjectShape| match s {
+            ObjectShape::Plane => 0,
+            ObjectShape::Box => 1,
+            ObjectShape::Sphere => 2,
+            ObjectShape::Mesh(_) => 3,
         };
         let mut order: Vec<usize> = (0..scene.objects.len()).collect();
         order.sort_by_key(|&i| rank(&scene.objects[i].shape));
@@ -395,10 +395,10 @@ impl SceneData {
             let world_to_local = m.inverse();
             let normal_to_world = m.matrix3.inverse().transpose();
             let shape = match object.shape {
-                Shape::Plane => shape_code::PLANE,
-                Shape::Box => shape_code::BOX,
-                Shape::Sphere => shape_code::SPHERE,
-                Shape::Mesh(_) => shape_code::MESH,
+                ObjectShape::Plane => shape_code::PLANE,
+                ObjectShape::Box => shape_code::BOX,
+                ObjectShape::Sphere => shape_code::SPHERE,
+                ObjectShape::Mesh(_) => shape_code::MESH,
             };
             objects.push(ObjectData {
                 world_to_local: columns(world_to_local.matrix3),
@@ -422,8 +422,8 @@ impl SceneData {
             };
             match object.shape {
                 // Ray-cast by the shading pass: nothing to rasterise.
-                Shape::Plane | Shape::Box | Shape::Sphere => {}
-                Shape::Mesh(i) => {
+                ObjectShape::Plane | ObjectShape::Box | ObjectShape::Sphere => {}
+                ObjectShape::Mesh(i) => {
                     if let Some(mesh) = scene.meshes.get(i).filter(|_| with_meshes) {
                         push_mesh(mesh, &m, &normal_to_world, &mut push);
                     }

@@ -55,7 +55,7 @@ pub use estimate::Estimate;
 pub use light::PreparedLight;
 pub use quadrature::diffuse_quadrature;
 pub use query::{ALPHA_MAX, ALPHA_MIN, Query};
-pub use shapes::{Shape, ShapeReference, shape_diffuse, shape_reference, shape_specular};
+pub use shapes::{ReferenceShape, ShapeReference, shape_diffuse, shape_reference, shape_specular};
 pub use specular::{directional_albedo, specular_brdf_sampling, specular_light_sampling, specular_mis};
 pub use textured::{QuadMap, TextureImage, TexturedError, TexturedReference, textured_reference};
 

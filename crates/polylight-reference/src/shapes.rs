@@ -27,7 +27,7 @@ use glam::DVec3;
 
 /// A light shape in the local frame (normal +z, positions relative to the shading point).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Shape {
+pub enum ReferenceShape {
     /// A cylinder of `radius` about `p0 p1`; `caps` closes its ends. Both walls emit.
     Tube {
         /// First endpoint of the axis.
@@ -60,7 +60,7 @@ pub enum Shape {
     },
 }
 
-impl Shape {
+impl ReferenceShape {
     /// A disk as an ellipse: semi-axes `radius` along two unit vectors `u`, `v` with
     /// `u x v = normal / |normal|`, so a one-sided disk emits toward `normal`.
     pub fn disk(center: DVec3, normal: DVec3, radius: f64, two_sided: bool) -> Result<Self, ReferenceError> {
@@ -70,7 +70,7 @@ impl Shape {
         let helper = if n.x.abs() < 0.9 { DVec3::X } else { DVec3::Y };
         let u = n.cross(helper).normalize();
         let v = n.cross(u);
-        Ok(Shape::Ellipse { center, axis_u: u * radius, axis_v: v * radius, two_sided })
+        Ok(ReferenceShape::Ellipse { center, axis_u: u * radius, axis_v: v * radius, two_sided })
     }
 }
 
@@ -97,15 +97,17 @@ pub enum Prepared {
 impl Prepared {
     /// Validates and prepares `shape`; `Ok(None)` when it lights the origin not at all (a
     /// one-sided ellipse seen from behind, or a plane through the origin).
-    pub fn new(shape: &Shape) -> Result<Option<Self>, ReferenceError> {
+    pub fn new(shape: &ReferenceShape) -> Result<Option<Self>, ReferenceError> {
         Ok(match *shape {
-            Shape::Tube { p0, p1, radius, caps } => {
+            ReferenceShape::Tube { p0, p1, radius, caps } => {
                 Some(Prepared::Tube(tube::PreparedTube::new(p0, p1, radius, caps)?))
             }
-            Shape::Ellipse { center, axis_u, axis_v, two_sided } => {
+            ReferenceShape::Ellipse { center, axis_u, axis_v, two_sided } => {
                 ellipse::PreparedEllipse::new(center, axis_u, axis_v, two_sided)?.map(Prepared::Ellipse)
             }
-            Shape::Sphere { center, radius } => Some(Prepared::Sphere(sphere::PreparedSphere::new(center, radius)?)),
+            ReferenceShape::Sphere { center, radius } => {
+                Some(Prepared::Sphere(sphere::PreparedSphere::new(center, radius)?))
+            }
         })
     }
 

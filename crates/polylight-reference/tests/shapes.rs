@@ -6,7 +6,7 @@ mod common;
 use common::{chi2_test, view_deg};
 use glam::DVec3;
 use polylight_reference::shapes::Prepared;
-use polylight_reference::{Shape, shape_diffuse, shape_specular};
+use polylight_reference::{ReferenceShape, shape_diffuse, shape_specular};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use std::f64::consts::PI;
@@ -106,7 +106,7 @@ fn cone(center: DVec3, radius: f64) -> (DVec3, f64) {
 /// rate is about 6e-3 (Sidak).
 const LEVEL: f64 = 1e-3;
 
-fn check_sampler(shape: Shape, bound: (DVec3, f64), seed: u64) {
+fn check_sampler(shape: ReferenceShape, bound: (DVec3, f64), seed: u64) {
     let light = Prepared::new(&shape).unwrap().expect("lights the origin");
     let (pole, theta_max) = if bound.1 > 0.0 { cone(bound.0, bound.1) } else { (DVec3::Z, PI / 2.0) };
     let p = chi2_p(|u| light.sample(u), |l| light.pdf(l), pole, theta_max, seed);
@@ -117,7 +117,7 @@ fn check_sampler(shape: Shape, bound: (DVec3, f64), seed: u64) {
 fn open_tube_sampler_chi_square() {
     let (p0, p1, r) = (DVec3::new(-0.6, 0.3, 0.8), DVec3::new(0.5, -0.1, 1.4), 0.25);
     check_sampler(
-        Shape::Tube { p0, p1, radius: r, caps: false },
+        ReferenceShape::Tube { p0, p1, radius: r, caps: false },
         ((p0 + p1) / 2.0, (p0.distance(p1) / 2.0).hypot(r)),
         1,
     );
@@ -128,7 +128,7 @@ fn capped_tube_seen_near_its_axis_sampler_chi_square() {
     // Near the axis: the cap, and for the open variant the inner wall, dominate.
     let (p0, p1, r) = (DVec3::new(0.1, 0.0, 1.0), DVec3::new(0.3, 0.1, 2.5), 0.3);
     check_sampler(
-        Shape::Tube { p0, p1, radius: r, caps: true },
+        ReferenceShape::Tube { p0, p1, radius: r, caps: true },
         ((p0 + p1) / 2.0, (p0.distance(p1) / 2.0).hypot(r)),
         2,
     );
@@ -138,7 +138,7 @@ fn capped_tube_seen_near_its_axis_sampler_chi_square() {
 fn open_tube_seen_through_its_end_sampler_chi_square() {
     let (p0, p1, r) = (DVec3::new(0.1, 0.0, 1.0), DVec3::new(0.3, 0.1, 2.5), 0.3);
     check_sampler(
-        Shape::Tube { p0, p1, radius: r, caps: false },
+        ReferenceShape::Tube { p0, p1, radius: r, caps: false },
         ((p0 + p1) / 2.0, (p0.distance(p1) / 2.0).hypot(r)),
         3,
     );
@@ -148,7 +148,7 @@ fn open_tube_seen_through_its_end_sampler_chi_square() {
 fn ellipse_sampler_chi_square() {
     let (c, u, v) = (DVec3::new(0.4, -0.3, 1.2), DVec3::new(0.5, 0.1, 0.2), DVec3::new(-0.1, 0.3, 0.4));
     check_sampler(
-        Shape::Ellipse { center: c, axis_u: u, axis_v: v, two_sided: true },
+        ReferenceShape::Ellipse { center: c, axis_u: u, axis_v: v, two_sided: true },
         (c, u.length().max(v.length())),
         4,
     );
@@ -157,19 +157,20 @@ fn ellipse_sampler_chi_square() {
 #[test]
 fn sphere_sampler_chi_square() {
     let c = DVec3::new(0.5, 0.2, 1.1);
-    check_sampler(Shape::Sphere { center: c, radius: 0.6 }, (c, 0.6), 5);
+    check_sampler(ReferenceShape::Sphere { center: c, radius: 0.6 }, (c, 0.6), 5);
 }
 
 #[test]
 fn sphere_from_inside_sampler_chi_square() {
-    check_sampler(Shape::Sphere { center: DVec3::new(0.1, 0.2, 0.3), radius: 1.0 }, (DVec3::Z, 0.0), 6);
+    check_sampler(ReferenceShape::Sphere { center: DVec3::new(0.1, 0.2, 0.3), radius: 1.0 }, (DVec3::Z, 0.0), 6);
 }
 
 #[test]
 fn chi_square_rejects_a_wrong_density() {
     // The ellipse sampler judged against a density 10% too large on one half of the ellipse.
     let (c, u, v) = (DVec3::new(0.4, -0.3, 1.2), DVec3::new(0.5, 0.1, 0.2), DVec3::new(-0.1, 0.3, 0.4));
-    let light = Prepared::new(&Shape::Ellipse { center: c, axis_u: u, axis_v: v, two_sided: true }).unwrap().unwrap();
+    let light =
+        Prepared::new(&ReferenceShape::Ellipse { center: c, axis_u: u, axis_v: v, two_sided: true }).unwrap().unwrap();
     let wrong = |l: DVec3| light.pdf(l).map(|p| if l.x > c.normalize().x { p * 1.1 } else { p });
     let (pole, theta_max) = cone(c, u.length().max(v.length()));
     let p = chi2_p(|u| light.sample(u).map(|(l, _)| (l, wrong(l).unwrap())), wrong, pole, theta_max, 7);
@@ -187,29 +188,34 @@ fn close(what: &str, estimate: polylight_reference::Estimate, exact: f64) {
 fn estimators_match_closed_forms() {
     let n = 200_000;
     // Disk overhead facing down: r^2 / (r^2 + h^2).
-    let disk = Shape::disk(DVec3::new(0.0, 0.0, 2.0), -DVec3::Z, 0.7, false).unwrap();
+    let disk = ReferenceShape::disk(DVec3::new(0.0, 0.0, 2.0), -DVec3::Z, 0.7, false).unwrap();
     close("disk diffuse", shape_diffuse(&disk, n, 1).unwrap(), 0.49 / (0.49 + 4.0));
     // Sphere above the horizon: sin^2 sigma cos theta.
     let c = DVec3::new(0.8, -0.4, 1.5);
     close(
         "sphere diffuse",
-        shape_diffuse(&Shape::Sphere { center: c, radius: 0.5 }, n, 2).unwrap(),
+        shape_diffuse(&ReferenceShape::Sphere { center: c, radius: 0.5 }, n, 2).unwrap(),
         0.25 / c.length_squared() * c.z / c.length(),
     );
     // Inside a sphere: the diffuse form factor is 1.
     close(
         "inside a sphere",
-        shape_diffuse(&Shape::Sphere { center: DVec3::new(0.0, 0.1, 0.2), radius: 1.0 }, n, 3).unwrap(),
+        shape_diffuse(&ReferenceShape::Sphere { center: DVec3::new(0.0, 0.1, 0.2), radius: 1.0 }, n, 3).unwrap(),
         1.0,
     );
     // A long tube parallel to the surface: r / h (exact for an infinite cylinder; the ends 100
     // away change it by about 5e-5 relative).
-    let tube =
-        Shape::Tube { p0: DVec3::new(-100.0, 0.0, 1.0), p1: DVec3::new(100.0, 0.0, 1.0), radius: 0.1, caps: false };
+    let tube = ReferenceShape::Tube {
+        p0: DVec3::new(-100.0, 0.0, 1.0),
+        p1: DVec3::new(100.0, 0.0, 1.0),
+        radius: 0.1,
+        caps: false,
+    };
     close("long tube diffuse", shape_diffuse(&tube, n, 4).unwrap(), 0.1 * (1.0 - 5e-5));
     // Specular of the whole sky (the inside of a sphere) is the directional albedo.
     let view = view_deg(50.0);
-    let sky = shape_specular(&Shape::Sphere { center: DVec3::ZERO, radius: 10.0 }, view, 0.3, 1.0, n, 5).unwrap();
+    let sky =
+        shape_specular(&ReferenceShape::Sphere { center: DVec3::ZERO, radius: 10.0 }, view, 0.3, 1.0, n, 5).unwrap();
     let albedo = polylight_reference::directional_albedo(0.3, view, 1.0, 1 << 21, 6).unwrap();
     let z = (sky.mean - albedo.mean) / sky.stderr.hypot(albedo.stderr);
     assert!(z.abs() < 4.5, "sky {sky:?} vs albedo {albedo:?}");
@@ -219,8 +225,12 @@ fn estimators_match_closed_forms() {
 fn open_and_capped_tubes_differ_only_through_the_ends() {
     // Seen from the side between the end planes the caps are invisible: same estimate
     // (identical samples apart from the area split, so compare within errors).
-    let side =
-        |caps| Shape::Tube { p0: DVec3::new(-0.5, 1.0, -0.5), p1: DVec3::new(-0.5, 1.0, 2.5), radius: 0.2, caps };
+    let side = |caps| ReferenceShape::Tube {
+        p0: DVec3::new(-0.5, 1.0, -0.5),
+        p1: DVec3::new(-0.5, 1.0, 2.5),
+        radius: 0.2,
+        caps,
+    };
     let (open, capped) =
         (shape_diffuse(&side(false), 100_000, 8).unwrap(), shape_diffuse(&side(true), 100_000, 8).unwrap());
     assert!((open.mean - capped.mean).abs() < 4.5 * open.stderr.hypot(capped.stderr), "{open:?} {capped:?}");
@@ -229,14 +239,14 @@ fn open_and_capped_tubes_differ_only_through_the_ends() {
 #[test]
 fn bad_shapes_are_errors_naming_the_field() {
     let cases = [
-        (Shape::Tube { p0: DVec3::Z, p1: DVec3::Z, radius: 0.1, caps: false }, "p1"),
-        (Shape::Tube { p0: DVec3::Z, p1: DVec3::X, radius: 0.0, caps: false }, "radius"),
-        (Shape::Sphere { center: DVec3::new(f64::NAN, 0.0, 1.0), radius: 1.0 }, "center"),
-        (Shape::Ellipse { center: DVec3::Z, axis_u: DVec3::X, axis_v: DVec3::X, two_sided: false }, "axis_v"),
+        (ReferenceShape::Tube { p0: DVec3::Z, p1: DVec3::Z, radius: 0.1, caps: false }, "p1"),
+        (ReferenceShape::Tube { p0: DVec3::Z, p1: DVec3::X, radius: 0.0, caps: false }, "radius"),
+        (ReferenceShape::Sphere { center: DVec3::new(f64::NAN, 0.0, 1.0), radius: 1.0 }, "center"),
+        (ReferenceShape::Ellipse { center: DVec3::Z, axis_u: DVec3::X, axis_v: DVec3::X, two_sided: false }, "axis_v"),
     ];
     for (shape, field) in cases {
         let error = shape_diffuse(&shape, 10, 1).unwrap_err();
         assert!(error.to_string().starts_with(field), "{error}");
     }
-    assert!(Shape::disk(DVec3::Z, DVec3::ZERO, 1.0, false).unwrap_err().to_string().starts_with("normal"));
+    assert!(ReferenceShape::disk(DVec3::Z, DVec3::ZERO, 1.0, false).unwrap_err().to_string().starts_with("normal"));
 }

@@ -14,7 +14,7 @@ mod row;
 mod triangle;
 
 use crate::camera_ray::Ray;
-use crate::{Scene, Shape};
+use crate::{ObjectShape, Scene};
 use glam::{DAffine3, DMat3, DVec3};
 use mesh_bvh::MeshBvh;
 use primitives::{hit_box, hit_plane, hit_sphere};
@@ -43,7 +43,7 @@ pub struct Hit {
 /// One analytic primitive, ready for intersection.
 #[derive(Clone, Copy, Debug)]
 struct Prepared {
-    shape: Shape,
+    shape: ObjectShape,
     world_to_local: DAffine3,
     /// `A^-T`: local normals to world normals.
     normal_to_world: DMat3,
@@ -67,7 +67,7 @@ impl SceneGeometry {
         let objects = scene
             .objects
             .iter()
-            .filter(|o| !matches!(o.shape, Shape::Mesh(_)))
+            .filter(|o| !matches!(o.shape, ObjectShape::Mesh(_)))
             .map(|o| {
                 let m = o.transform.matrix();
                 let normal_to_world = m.matrix3.inverse().transpose();
@@ -91,10 +91,10 @@ impl SceneGeometry {
             let origin = object.world_to_local.transform_point3(ray.origin);
             let dir = object.world_to_local.transform_vector3(ray.dir);
             let hit = match object.shape {
-                Shape::Plane => hit_plane(origin, dir),
-                Shape::Box => hit_box(origin, dir),
-                Shape::Sphere => hit_sphere(origin, dir),
-                Shape::Mesh(_) => None,
+                ObjectShape::Plane => hit_plane(origin, dir),
+                ObjectShape::Box => hit_box(origin, dir),
+                ObjectShape::Sphere => hit_sphere(origin, dir),
+                ObjectShape::Mesh(_) => None,
             };
             if let Some((t, local_normal)) = hit
                 && best.is_none_or(|(best_t, ..)| t < best_t)
@@ -108,7 +108,7 @@ impl SceneGeometry {
         }
         best.map(|(t, local_normal, object)| {
             let mut normal = (object.normal_to_world * local_normal).normalize();
-            if object.shape == Shape::Plane && normal.dot(ray.dir) > 0.0 {
+            if object.shape == ObjectShape::Plane && normal.dot(ray.dir) > 0.0 {
                 normal = -normal;
             }
             Hit { t, position: ray.at(t), normal, material: object.material }

@@ -27,7 +27,7 @@ pub use camera_ray::{CameraRays, Ray};
 pub use cpu::{CpuRender, render_cpu, render_cpu_reusing, render_cpu_reusing_with, render_cpu_with, shade_point};
 pub use intersect::{Hit, SceneGeometry};
 pub use polylight_scene::{
-    Camera, Light, LightShape, LightTexture, Material, Object, Scene, SceneError, Shape, ShapeLight, Transform,
+    Camera, Light, LightShape, LightTexture, Material, Object, ObjectShape, Scene, SceneError, ShapeLight, Transform,
     TriangleMesh,
 };
 pub use polylight_scene::{HdrImage, ImageFormat, ImageOutError, write_image};

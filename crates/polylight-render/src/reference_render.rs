@@ -434,9 +434,13 @@ impl<'a> ReferenceRenderer<'a> {
 
 /// The reference crate's description of a scene's shape light (the same surface, only its
 /// parameters copied), after the rigid motion `p -> rotation (p - origin)`.
-fn reference_shape(shape: &polylight::shape::Shape, origin: DVec3, rotation: DMat3) -> polylight_reference::Shape {
+fn reference_shape(
+    shape: &polylight::shape::Shape,
+    origin: DVec3,
+    rotation: DMat3,
+) -> polylight_reference::ReferenceShape {
     use polylight::shape::Shape as Core;
-    use polylight_reference::Shape as Ref;
+    use polylight_reference::ReferenceShape as Ref;
     let point = |p: DVec3| rotation * (p - origin);
     match shape {
         Core::Tube(t) => Ref::Tube { p0: point(t.p0()), p1: point(t.p1()), radius: t.radius(), caps: t.caps() },

@@ -3,7 +3,7 @@
 //! files (every one an error naming file, line and field; none a panic).
 
 use glam::{DAffine3, DVec3};
-use polylight_render::{Ray, Scene, SceneGeometry, Shape, Transform, TriangleMesh, render_cpu};
+use polylight_render::{ObjectShape, Ray, Scene, SceneGeometry, Transform, TriangleMesh, render_cpu};
 use std::path::{Path, PathBuf};
 
 fn assets() -> PathBuf {
@@ -38,7 +38,7 @@ fn lamp_file_gives_objects_materials_node_transforms_and_lights() {
     assert_eq!(scene.objects.len(), 4);
     assert_eq!(scene.meshes.len(), 4);
     for (i, o) in scene.objects.iter().enumerate() {
-        assert_eq!(o.shape, Shape::Mesh(i));
+        assert_eq!(o.shape, ObjectShape::Mesh(i));
         assert_eq!(o.transform.translation, DVec3::new(0.0, 0.0, -2.0));
     }
     let names: Vec<_> = scene.materials.iter().map(|m| m.name.as_str()).collect();
@@ -235,7 +235,7 @@ fn bvh_agrees_with_brute_force_on_random_rays() {
         scale: DVec3::new(1.5, 0.8, 1.1),
     };
     scene.meshes.push(sphere.clone());
-    scene.objects.push(polylight_render::Object { shape: Shape::Mesh(0), transform, material: 0 });
+    scene.objects.push(polylight_render::Object { shape: ObjectShape::Mesh(0), transform, material: 0 });
     let m: DAffine3 = transform.matrix();
     let world: Vec<[DVec3; 3]> =
         sphere.triangles.iter().map(|t| t.map(|i| m.transform_point3(sphere.positions[i as usize]))).collect();
@@ -297,7 +297,7 @@ fn rays_through_shared_vertices_never_slip_through_the_mesh() {
     let sphere = uv_sphere(12, 16);
     scene.meshes.push(sphere.clone());
     scene.objects.push(polylight_render::Object {
-        shape: Shape::Mesh(0),
+        shape: ObjectShape::Mesh(0),
         transform: Transform::default(),
         material: 0,
     });
@@ -549,7 +549,7 @@ fn bvh_is_much_faster_than_brute_force() {
         let world: Vec<[DVec3; 3]> = sphere.triangles.iter().map(|t| t.map(|i| sphere.positions[i as usize])).collect();
         scene.meshes.push(sphere);
         scene.objects.push(polylight_render::Object {
-            shape: Shape::Mesh(0),
+            shape: ObjectShape::Mesh(0),
             transform: Transform::default(),
             material: 0,
         });

@@ -43,7 +43,7 @@
 //!   object's transform keys apply on top. Only triangle primitives (mode 4) with float
 //!   `POSITION`s are accepted; `NORMAL`s are used when present, else generated (area-weighted
 //!   face normals per vertex). Meshes are two-sided surfaces. Each primitive becomes one entry
-//!   of [`Scene::objects`] ([`Shape::Mesh`] indexing [`Scene::meshes`]) with, by default, its
+//!   of [`Scene::objects`] ([`ObjectShape::Mesh`] indexing [`Scene::meshes`]) with, by default, its
 //!   glTF material's `baseColorFactor` (rgb), `roughnessFactor` and `metallicFactor` added to
 //!   the materials as `"path#material name"` (glTF's default material for primitives without
 //!   one: `path#default`); `material = "name"` instead gives every primitive that scene
@@ -133,6 +133,6 @@ pub mod tonemap_table;
 pub use hdr_image::HdrImage;
 pub use image_out::{ImageFormat, ImageOutError, write_image};
 pub use scene::{
-    Camera, Light, LightShape, LightTexture, Material, Object, Scene, SceneError, Shape, ShapeLight, Transform,
+    Camera, Light, LightShape, LightTexture, Material, Object, ObjectShape, Scene, SceneError, ShapeLight, Transform,
     TriangleMesh,
 };

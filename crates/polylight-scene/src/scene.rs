@@ -22,7 +22,7 @@ pub use light::{Light, LightShape};
 pub use light_texture::LightTexture;
 pub use material::Material;
 pub use mesh::TriangleMesh;
-pub use object::{Object, Shape};
+pub use object::{Object, ObjectShape};
 pub use shape_light::ShapeLight;
 pub use transform::Transform;
 
@@ -46,7 +46,7 @@ pub struct Scene {
     pub objects: Vec<Object>,
     /// Lights, in file order, then the lights of emissive glTF surfaces in object order.
     pub lights: Vec<Light>,
-    /// Triangle meshes that [`Shape::Mesh`] objects index, in local space.
+    /// Triangle meshes that [`ObjectShape::Mesh`] objects index, in local space.
     pub meshes: Vec<TriangleMesh>,
     /// Tube, disk, ellipse and sphere lights, in file order ([`Scene::lights`] holds the
     /// polygon lights, textured or not).

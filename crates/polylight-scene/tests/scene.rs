@@ -2,7 +2,7 @@
 //! lights land where their transform says, and every bad input names file, line and field.
 
 use glam::DVec3;
-use polylight_scene::{Scene, SceneError, Shape};
+use polylight_scene::{ObjectShape, Scene, SceneError};
 use std::path::{Path, PathBuf};
 
 fn scenes_dir() -> PathBuf {
@@ -82,7 +82,7 @@ fn default_scene_has_varied_lights_and_one_crossing_a_surface() {
     }
     assert!(scene.materials.iter().any(|m| m.metallic == 1.0));
     // Some light has vertices strictly on both sides of some plane object.
-    let crosses = scene.objects.iter().filter(|o| o.shape == Shape::Plane).any(|plane| {
+    let crosses = scene.objects.iter().filter(|o| o.shape == ObjectShape::Plane).any(|plane| {
         let m = plane.transform.matrix();
         let normal = m.matrix3.inverse().transpose() * DVec3::Y;
         let origin = m.translation;

@@ -8,7 +8,7 @@
 use glam::DVec3;
 use polylight::shape::line::line_integral;
 use polylight::{Ellipse, LtcTable, Shape, Sides, SpecularLobe, Sphere, Tube, shade_shape};
-use polylight_reference::{Shape as RefShape, shape_reference};
+use polylight_reference::{ReferenceShape, shape_reference};
 use polylight_validation::accuracy::{ALPHA_BUCKET_NAMES, VIEW_BUCKET_NAMES, alpha_bucket, percentile, view_bucket};
 use polylight_validation::configs::{ALPHA_BUCKETS, VIEW_BUCKETS_DEG};
 use rand::{Rng, SeedableRng};
@@ -67,7 +67,7 @@ fn random_unit(rng: &mut Pcg64) -> DVec3 {
 /// Config `index` of `kind`: alpha and view stratified over the nine buckets (log-uniform alpha,
 /// uniform angle within each), the light near the mirror direction for half of them, anywhere
 /// from 15 degrees below the horizon up otherwise.
-fn config(kind: Kind, index: usize, seed: u64) -> (f64, DVec3, Shape, RefShape) {
+fn config(kind: Kind, index: usize, seed: u64) -> (f64, DVec3, Shape, ReferenceShape) {
     let mut rng = Pcg64::seed_from_u64(seed ^ (index as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ kind as u64);
     let (a_lo, a_hi) = ALPHA_BUCKETS[index % 3];
     let alpha = (a_lo.ln() + rng.random::<f64>() * (a_hi / a_lo).ln()).exp();
@@ -90,7 +90,12 @@ fn config(kind: Kind, index: usize, seed: u64) -> (f64, DVec3, Shape, RefShape) 
             let r = rng.random_range(0.02..0.2);
             let caps = kind == Kind::CappedTube;
             let (p0, p1) = (c - half, c + half);
-            (alpha, view, Shape::Tube(Tube::new(p0, p1, r, caps).unwrap()), RefShape::Tube { p0, p1, radius: r, caps })
+            (
+                alpha,
+                view,
+                Shape::Tube(Tube::new(p0, p1, r, caps).unwrap()),
+                ReferenceShape::Tube { p0, p1, radius: r, caps },
+            )
         }
         Kind::Disk => {
             let mut n = random_unit(&mut rng);
@@ -103,7 +108,12 @@ fn config(kind: Kind, index: usize, seed: u64) -> (f64, DVec3, Shape, RefShape) 
                 Shape::Ellipse(Ellipse::disk(c, n, r, if two_sided { Sides::Two } else { Sides::One }).unwrap());
             let Shape::Ellipse(e) = shape else { unreachable!() };
             // The same semi-axes in the reference (a disk's are any orthonormal pair).
-            (alpha, view, shape, RefShape::Ellipse { center: c, axis_u: e.axis_u(), axis_v: e.axis_v(), two_sided })
+            (
+                alpha,
+                view,
+                shape,
+                ReferenceShape::Ellipse { center: c, axis_u: e.axis_u(), axis_v: e.axis_v(), two_sided },
+            )
         }
         Kind::Ellipse => {
             let u = random_unit(&mut rng) * rng.random_range(0.1..1.0);
@@ -114,7 +124,7 @@ fn config(kind: Kind, index: usize, seed: u64) -> (f64, DVec3, Shape, RefShape) 
             }
             let two_sided = rng.random::<bool>();
             let e = Ellipse::new(c, u, v, if two_sided { Sides::Two } else { Sides::One }).unwrap();
-            (alpha, view, Shape::Ellipse(e), RefShape::Ellipse { center: c, axis_u: u, axis_v: v, two_sided })
+            (alpha, view, Shape::Ellipse(e), ReferenceShape::Ellipse { center: c, axis_u: u, axis_v: v, two_sided })
         }
         Kind::Sphere | Kind::CloseSphere => {
             let r = if kind == Kind::Sphere {
@@ -122,7 +132,7 @@ fn config(kind: Kind, index: usize, seed: u64) -> (f64, DVec3, Shape, RefShape) 
             } else {
                 distance / rng.random_range(1.02..1.5)
             };
-            (alpha, view, Shape::Sphere(Sphere::new(c, r).unwrap()), RefShape::Sphere { center: c, radius: r })
+            (alpha, view, Shape::Sphere(Sphere::new(c, r).unwrap()), ReferenceShape::Sphere { center: c, radius: r })
         }
     }
 }
@@ -157,9 +167,9 @@ fn measure(kind: Kind, count: usize, samples: u32, max_rel_stderr: f64, seed: u6
                 judge(spec, r.specular.mean, r.specular.stderr)
             });
             let straddles = match reference {
-                RefShape::Tube { p0, p1, radius, .. } => p0.z.min(p1.z) - radius < 0.0,
-                RefShape::Ellipse { center, axis_u, axis_v, .. } => center.z - axis_u.z.hypot(axis_v.z) < 0.0,
-                RefShape::Sphere { center, radius } => center.z - radius < 0.0,
+                ReferenceShape::Tube { p0, p1, radius, .. } => p0.z.min(p1.z) - radius < 0.0,
+                ReferenceShape::Ellipse { center, axis_u, axis_v, .. } => center.z - axis_u.z.hypot(axis_v.z) < 0.0,
+                ReferenceShape::Sphere { center, radius } => center.z - radius < 0.0,
             };
             Outcome {
                 alpha,
@@ -293,7 +303,7 @@ fn thin_tube_matches_the_line_integral_times_its_diameter() {
     {
         let view = DVec3::new(theta.to_radians().sin(), 0.0, theta.to_radians().cos());
         let lobe = SpecularLobe::new(table, alpha, 1.0, view);
-        let tube = RefShape::Tube { p0, p1, radius: r, caps: false };
+        let tube = ReferenceShape::Tube { p0, p1, radius: r, caps: false };
         let truth = shape_reference(&tube, view, alpha, 1.0, 1 << 16, 40 + i as u64).unwrap();
         for (what, ours, est) in [
             ("diffuse", 2.0 * r * line_integral(p0, p1, glam::DMat3::IDENTITY), truth.diffuse),

@@ -6,7 +6,7 @@ use crate::session::{Action, Clipping, LtcBackend, Mode, Selection, Session};
 use crate::shape_edit;
 use glam::DVec3;
 use polylight::shape::Shape;
-use polylight_render::{Shape as ObjectShape, ShapeLight};
+use polylight_render::{ObjectShape, ShapeLight};
 
 /// What the overlay shows.
 #[derive(Clone, Debug, Default)]

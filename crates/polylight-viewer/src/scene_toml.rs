@@ -12,7 +12,7 @@
 use glam::DVec3;
 use polylight::Sides;
 use polylight::shape::Shape as CoreShape;
-use polylight_render::{Scene, Shape};
+use polylight_render::{ObjectShape, Scene};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -56,10 +56,10 @@ pub fn to_toml_with(scene: &Scene, texture_path: &dyn Fn(&str) -> String) -> Res
     }
     for (i, o) in scene.objects.iter().enumerate() {
         let shape = match o.shape {
-            Shape::Plane => "plane",
-            Shape::Box => "box",
-            Shape::Sphere => "sphere",
-            Shape::Mesh(_) => return Err(SaveError::Mesh(i)),
+            ObjectShape::Plane => "plane",
+            ObjectShape::Box => "box",
+            ObjectShape::Sphere => "sphere",
+            ObjectShape::Mesh(_) => return Err(SaveError::Mesh(i)),
         };
         out.push_str("\n[[object]]\n");
         let _ = writeln!(out, "shape = \"{shape}\"");

@@ -1,7 +1,7 @@
 //! Saving scenes: `Scene::parse(to_toml(scene)) == scene`, for every shipped scene and edits.
 
 use glam::DVec3;
-use polylight_render::{Object, Scene, Shape, Transform};
+use polylight_render::{Object, ObjectShape, Scene, Transform};
 use polylight_viewer::scene_toml::{SaveError, save_from, to_toml};
 use polylight_viewer::session::{Action, Selection, Session};
 use std::path::{Path, PathBuf};
@@ -26,7 +26,7 @@ fn every_shipped_scene_round_trips() {
         if path.extension().is_some_and(|e| e == "toml") {
             let scene = Scene::load(&path).unwrap();
             // Mesh objects are refused (tested below); every other scene must round-trip.
-            if scene.objects.iter().all(|o| !matches!(o.shape, Shape::Mesh(_))) {
+            if scene.objects.iter().all(|o| !matches!(o.shape, ObjectShape::Mesh(_))) {
                 round_trip(&scene, &path.display().to_string());
                 n += 1;
             }
@@ -63,7 +63,7 @@ fn an_edited_scene_round_trips() {
 #[test]
 fn mesh_objects_are_refused_with_a_reason() {
     let mut scene = Scene::default_scene();
-    scene.objects.push(Object { shape: Shape::Mesh(0), transform: Transform::default(), material: 0 });
+    scene.objects.push(Object { shape: ObjectShape::Mesh(0), transform: Transform::default(), material: 0 });
     let i = scene.objects.len() - 1;
     match to_toml(&scene) {
         Err(SaveError::Mesh(j)) => assert_eq!(j, i),

@@ -5,7 +5,7 @@ use super::query::{kind, number, vec3};
 use super::{Evaluator, Numbers, ReferenceFields, finite, line_seed, reference_error};
 use glam::DVec3;
 use polylight::{Ellipse, ShadingFrame, Shape, Sides, Sphere, Tube};
-use polylight_reference::{ReferenceError, Shape as RefShape, shape_reference};
+use polylight_reference::{ReferenceError, ReferenceShape, shape_reference};
 use serde_json::Value;
 
 /// The shape fields as written (JSON values, each `Some` when present).
@@ -158,24 +158,27 @@ impl Evaluator<'_> {
                 let (p0, p1, r) = (local(frame, p0, scale), local(frame, p1, scale), radius / scale);
                 (
                     Shape::Tube(Tube::new(p0, p1, r, caps).map_err(field_error)?),
-                    Ok(RefShape::Tube { p0, p1, radius: r, caps }),
+                    Ok(ReferenceShape::Tube { p0, p1, radius: r, caps }),
                 )
             }
             ShapeSpec::Disk { center, normal, radius, two_sided } => {
                 let (c, n, r) = (local(frame, center, scale), frame.to_local(normal), radius / scale);
                 (
                     Shape::Ellipse(Ellipse::disk(c, n, r, sides(two_sided)).map_err(field_error)?),
-                    RefShape::disk(c, n, r, two_sided),
+                    ReferenceShape::disk(c, n, r, two_sided),
                 )
             }
             ShapeSpec::Ellipse { center, axis_u, axis_v, two_sided } => {
                 let (c, u, v) = (local(frame, center, scale), local(frame, axis_u, scale), local(frame, axis_v, scale));
                 let e = Ellipse::new(c, u, v, sides(two_sided)).map_err(field_error)?;
-                (Shape::Ellipse(e), Ok(RefShape::Ellipse { center: c, axis_u: u, axis_v: v, two_sided }))
+                (Shape::Ellipse(e), Ok(ReferenceShape::Ellipse { center: c, axis_u: u, axis_v: v, two_sided }))
             }
             ShapeSpec::Sphere { center, radius } => {
                 let (c, r) = (local(frame, center, scale), radius / scale);
-                (Shape::Sphere(Sphere::new(c, r).map_err(field_error)?), Ok(RefShape::Sphere { center: c, radius: r }))
+                (
+                    Shape::Sphere(Sphere::new(c, r).map_err(field_error)?),
+                    Ok(ReferenceShape::Sphere { center: c, radius: r }),
+                )
             }
         };
         let view = frame.local_view();

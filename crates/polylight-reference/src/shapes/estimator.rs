@@ -3,7 +3,7 @@
 //! Sampling Techniques for Monte Carlo Rendering", SIGGRAPH 1995), the same iteration as the
 //! polygon estimators (`crate::estimator::mis`).
 
-use super::{Prepared, Shape};
+use super::{Prepared, ReferenceShape};
 use crate::diffuse::Cosine;
 use crate::error::ReferenceError;
 use crate::estimate::Estimate;
@@ -44,7 +44,7 @@ fn mis<L: Lobe>(lobe: &L, light: &Prepared, rng: &mut Pcg64) -> f64 {
     value
 }
 
-fn run<L: Lobe>(shape: &Shape, lobe: L, samples: u32, seed: u64) -> Result<Estimate, ReferenceError> {
+fn run<L: Lobe>(shape: &ReferenceShape, lobe: L, samples: u32, seed: u64) -> Result<Estimate, ReferenceError> {
     let Some(light) = Prepared::new(shape)? else { return Ok(Estimate::ZERO) };
     Ok(accumulate(samples, seed, |rng| mis(&lobe, &light, rng)))
 }
@@ -52,7 +52,7 @@ fn run<L: Lobe>(shape: &Shape, lobe: L, samples: u32, seed: u64) -> Result<Estim
 /// MIS estimate of the specular integral `\int f_GGX cos F dL` over `shape` for the unit-length
 /// or any-length `view` (`view.z > 0`), GGX `alpha` in `[1e-4, 1]`, Schlick `f0`.
 pub fn shape_specular(
-    shape: &Shape,
+    shape: &ReferenceShape,
     view: DVec3,
     alpha: f64,
     f0: f64,
@@ -64,7 +64,7 @@ pub fn shape_specular(
 }
 
 /// MIS estimate of the diffuse form factor `(1/pi) \int max(0, L.z) dL` over `shape`.
-pub fn shape_diffuse(shape: &Shape, samples: u32, seed: u64) -> Result<Estimate, ReferenceError> {
+pub fn shape_diffuse(shape: &ReferenceShape, samples: u32, seed: u64) -> Result<Estimate, ReferenceError> {
     if samples == 0 {
         return Err(ReferenceError::ZeroSamples);
     }
@@ -73,7 +73,7 @@ pub fn shape_diffuse(shape: &Shape, samples: u32, seed: u64) -> Result<Estimate,
 
 /// Both terms, as [`crate::reference`] does for polygons (same `samples` and `seed` for each).
 pub fn shape_reference(
-    shape: &Shape,
+    shape: &ReferenceShape,
     view: DVec3,
     alpha: f64,
     f0: f64,

@@ -11,7 +11,7 @@
 use super::T_MIN;
 use super::triangle::{ShearedRay, hit_triangle};
 use crate::camera_ray::Ray;
-use crate::{Scene, Shape};
+use crate::{ObjectShape, Scene};
 use glam::{DVec3, Vec3A};
 use obvhs::BvhBuildParams;
 use obvhs::aabb::Aabb;
@@ -56,12 +56,12 @@ impl std::fmt::Debug for MeshBvh {
 }
 
 impl MeshBvh {
-    /// The triangles of every [`Shape::Mesh`] object of `scene`, placed by its transform; `None`
+    /// The triangles of every [`ObjectShape::Mesh`] object of `scene`, placed by its transform; `None`
     /// when there are none.
     pub(super) fn new(scene: &Scene) -> Option<Self> {
         let mut triangles = Vec::new();
         for object in &scene.objects {
-            let Shape::Mesh(index) = object.shape else { continue };
+            let ObjectShape::Mesh(index) = object.shape else { continue };
             let Some(mesh) = scene.meshes.get(index) else { continue };
             let m = object.transform.matrix();
             let normal_to_world = m.matrix3.inverse().transpose();

@@ -8,7 +8,7 @@
 
 use super::primitives::{hit_box, hit_sphere};
 use super::{Hit, Prepared, SceneGeometry, T_MIN};
-use crate::Shape;
+use crate::ObjectShape;
 use crate::camera_ray::{Ray, RayRows};
 use glam::{DMat3, DVec3};
 
@@ -64,9 +64,9 @@ impl SceneGeometry {
             let index = index as u64;
             let o = object.world_to_local.transform_point3(origin);
             match object.shape {
-                Shape::Plane => plane_row(o, object, index, scratch),
-                Shape::Box | Shape::Sphere => solid_row(o, object, index, scratch),
-                Shape::Mesh(_) => {}
+                ObjectShape::Plane => plane_row(o, object, index, scratch),
+                ObjectShape::Box | ObjectShape::Sphere => solid_row(o, object, index, scratch),
+                ObjectShape::Mesh(_) => {}
             }
         }
         let [dx, dy, dz] = &scratch.dir;
@@ -93,7 +93,7 @@ impl SceneGeometry {
             return Some(Hit { t, position: ray.at(t), normal, material });
         }
         let object = self.objects.get(object as usize)?;
-        let normal = if object.shape == Shape::Plane {
+        let normal = if object.shape == ObjectShape::Plane {
             let normal = object.plane_normal;
             if normal.dot(ray.dir) > 0.0 { -normal } else { normal }
         } else {
@@ -147,7 +147,7 @@ fn solid_row(o: DVec3, object: &Prepared, index: u64, scratch: &mut RowScratch) 
     // The local cube [-1, 1]^3 lies in the sphere of radius sqrt(3), the unit sphere in itself.
     // The margin (1e-4 of r^2) dwarfs the rounding of the discriminant, so no ray that hits is
     // dropped (the row test compares every pixel with `intersect`).
-    let r2 = if object.shape == Shape::Box { 3.0 } else { 1.0 } * (1.0 + 1e-4);
+    let r2 = if object.shape == ObjectShape::Box { 3.0 } else { 1.0 } * (1.0 + 1e-4);
     let c = o.dot(o) - r2;
     let m = object.world_to_local.matrix3;
     let [dx, dy, dz] = &scratch.dir;
@@ -163,7 +163,7 @@ fn solid_row(o: DVec3, object: &Prepared, index: u64, scratch: &mut RowScratch) 
     let (disc, best_t, best) = (&scratch.bound_disc[..n], &mut scratch.t[..n], &mut scratch.object[..n]);
     let [nx, ny, nz] = &mut scratch.local_normal;
     let (nx, ny, nz) = (&mut nx[..n], &mut ny[..n], &mut nz[..n]);
-    let is_box = object.shape == Shape::Box;
+    let is_box = object.shape == ObjectShape::Box;
     for i in 0..n {
         // Not `>= 0`: a NaN ray goes on to the exact test, which rejects it.
         if disc[i] < 0.0 {

@@ -20,7 +20,7 @@ use super::Terms;
 use glam::DVec3;
 use polylight_reference::ggx;
 use polylight_reference::shapes::Prepared;
-use polylight_reference::{PreparedLight, QuadMap, Shape, TextureImage, TexturedError};
+use polylight_reference::{PreparedLight, QuadMap, ReferenceShape, TextureImage, TexturedError};
 use rand::Rng;
 use rand_pcg::Pcg64;
 use std::f64::consts::{FRAC_1_PI, TAU};
@@ -104,7 +104,7 @@ enum Technique {
     },
     Shape {
         prepared: Prepared,
-        shape: Shape,
+        shape: ReferenceShape,
     },
 }
 
@@ -125,7 +125,7 @@ impl LocalLight {
     }
 
     /// A shape light (local, relative to the point), prepared.
-    pub(crate) fn shape(prepared: Prepared, shape: Shape, radiance: DVec3) -> Self {
+    pub(crate) fn shape(prepared: Prepared, shape: ReferenceShape, radiance: DVec3) -> Self {
         Self { technique: Technique::Shape { prepared, shape }, radiance }
     }
 
@@ -170,14 +170,14 @@ impl LocalLight {
 
 /// Distance to the first hit of a shape along the unit direction `l` from the origin: the
 /// tube's own first hit, the ellipse's plane, the sphere's near (outside) or far (inside) root.
-fn shape_distance(prepared: &Prepared, shape: &Shape, l: DVec3) -> f64 {
+fn shape_distance(prepared: &Prepared, shape: &ReferenceShape, l: DVec3) -> f64 {
     match (prepared, shape) {
         (Prepared::Tube(tube), _) => tube.first_hit(l).map_or(f64::INFINITY, |(t, _)| t),
-        (_, Shape::Ellipse { center, axis_u, axis_v, .. }) => {
+        (_, ReferenceShape::Ellipse { center, axis_u, axis_v, .. }) => {
             let n = axis_u.cross(*axis_v);
             n.dot(*center) / n.dot(l)
         }
-        (_, Shape::Sphere { center, radius }) => {
+        (_, ReferenceShape::Sphere { center, radius }) => {
             let b = l.dot(*center);
             let c = (center.length() - radius) * (center.length() + radius);
             let root = (b * b - c).max(0.0).sqrt();

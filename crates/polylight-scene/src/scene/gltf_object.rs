@@ -7,7 +7,7 @@ use super::gltf_import::{GltfError, import};
 use super::object::lookup_material;
 use super::raw::RawObject;
 use super::source::Source;
-use super::{Light, Material, Object, SceneError, Shape, Transform, TriangleMesh};
+use super::{Light, Material, Object, ObjectShape, SceneError, Transform, TriangleMesh};
 use glam::DVec3;
 use std::collections::HashMap;
 use std::ops::Range;
@@ -95,7 +95,7 @@ pub(crate) fn parse_gltf_object(
                 })?;
             parts.lights.extend(lights);
         }
-        objects.push(Object { shape: Shape::Mesh(parts.meshes.len()), transform, material });
+        objects.push(Object { shape: ObjectShape::Mesh(parts.meshes.len()), transform, material });
         parts.meshes.push(primitive.mesh);
     }
     if let Some(e) = &raw.emissive_lights

@@ -3,7 +3,7 @@
 use glam::DVec3;
 
 /// An indexed triangle mesh in its object's local space, placed in the world by the object's
-/// [`crate::Transform`] like the primitives ([`crate::Shape::Mesh`] indexes
+/// [`crate::Transform`] like the primitives ([`crate::ObjectShape::Mesh`] indexes
 /// [`crate::Scene::meshes`]).
 ///
 /// Triangles are counter-clockwise seen from their front side (glTF's convention). `normals`

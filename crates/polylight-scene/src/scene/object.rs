@@ -10,7 +10,7 @@ use toml::Spanned;
 /// What an object is, in its local space (then placed by the object's [`Transform`], so
 /// `scale` gives half-extents or radii of the primitives).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Shape {
+pub enum ObjectShape {
     /// The square `|x| <= 1, |z| <= 1` in the plane `y = 0`, normal +y.
     Plane,
     /// The cube `|x|, |y|, |z| <= 1`.
@@ -28,7 +28,7 @@ pub enum Shape {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Object {
     /// What it is.
-    pub shape: Shape,
+    pub shape: ObjectShape,
     /// Where it is.
     pub transform: Transform,
     /// Index into [`crate::Scene::materials`].
@@ -59,11 +59,11 @@ pub(crate) fn lookup_material(
 
 impl Object {
     /// The built-in shape `shape` names, `None` for `"gltf"` (read by [`super::gltf_object`]).
-    pub(crate) fn builtin_shape(shape: RawObjectShape) -> Option<Shape> {
+    pub(crate) fn builtin_shape(shape: RawObjectShape) -> Option<ObjectShape> {
         match shape {
-            RawObjectShape::Plane => Some(Shape::Plane),
-            RawObjectShape::Box => Some(Shape::Box),
-            RawObjectShape::Sphere => Some(Shape::Sphere),
+            RawObjectShape::Plane => Some(ObjectShape::Plane),
+            RawObjectShape::Box => Some(ObjectShape::Box),
+            RawObjectShape::Sphere => Some(ObjectShape::Sphere),
             RawObjectShape::Gltf => None,
         }
     }
@@ -72,7 +72,7 @@ impl Object {
     pub(crate) fn parse_primitive(
         src: &Source<'_>,
         raw: &RawObject,
-        shape: Shape,
+        shape: ObjectShape,
         at: &str,
         table: Range<usize>,
         materials: &HashMap<String, usize>,
