@@ -1,5 +1,6 @@
 //! Comparing an image `A` with a reference `B`: the workspace's one image-comparison metric,
-//! used by `polylight compare`, the viewer's difference mode and the renderers' tests.
+//! used by `polylight compare` and the viewer's difference mode (whose WGSL heat map computes
+//! the same per-pixel error in f32).
 //!
 //! ## Rules
 //! - **Relative error of a pixel**: the mean over R, G, B of `|a - b| / max(|b|, eps)`, in f64.

@@ -8,7 +8,7 @@
 //! - Reading images ([`image_in`]): PNG (sRGB) or EXR (linear, optional variance) into linear
 //!   RGB, for light textures and `polylight compare`.
 //! - Comparing images ([`compare`]): the per-pixel relative error and its statistics, the one
-//!   metric of `polylight compare`, the viewer's difference mode and the renderers' tests.
+//!   metric of `polylight compare` and the viewer's difference mode.
 //!
 //! The CPU renderer (`polylight-render`) and the GPU renderer (`polylight-gpu`) both read scenes
 //! from here, so that neither pulls in the other.
