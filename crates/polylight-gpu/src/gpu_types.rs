@@ -9,7 +9,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{DAffine3, DMat3, DVec3};
 use polylight::brdf::Ggx;
 use polylight::polygon::MAX_VERTICES;
-use polylight_render::{Camera, Light, Material, Scene, Shape};
+use polylight_scene::{Camera, Light, Material, ObjectShape, Scene};
 
 /// WGSL `Frame`: the pinhole camera of `polylight_render::CameraRays` and the light count.
 #[repr(C)]
@@ -131,7 +131,7 @@ pub struct ObjectData {
     pub pad: [u32; 2],
 }
 
-/// WGSL `Material`: `polylight_render::Material` as the shading needs it.
+/// WGSL `Material`: `polylight_scene::Material` as the shading needs it.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct MaterialData {
@@ -299,7 +299,7 @@ pub struct ShapeLightData {
 }
 
 impl ShapeLightData {
-    /// From a validated world-space shape and its radiance (what `polylight_render`'s scene
+    /// From a validated world-space shape and its radiance (what `polylight_scene`'s scene
     /// shape light holds).
     #[must_use]
     pub fn new(shape: &polylight::shape::Shape, radiance: DVec3) -> Self {
@@ -381,11 +381,11 @@ impl SceneData {
         let mut objects = Vec::with_capacity(scene.objects.len());
         let mut vertices = Vec::new();
         // Planes, boxes, spheres, meshes: the shading pass runs one loop per analytic shape.
-        let rank = |s: &Shape| match s {
-            Shape::Plane => 0,
-            Shape::Box => 1,
-            Shape::Sphere => 2,
-            Shape::Mesh(_) => 3,
+        let rank = |s: &ObjectShape| match s {
+            ObjectShape::Plane => 0,
+            ObjectShape::Box => 1,
+            ObjectShape::Sphere => 2,
+            ObjectShape::Mesh(_) => 3,
         };
         let mut order: Vec<usize> = (0..scene.objects.len()).collect();
         order.sort_by_key(|&i| rank(&scene.objects[i].shape));
@@ -395,10 +395,10 @@ impl SceneData {
             let world_to_local = m.inverse();
             let normal_to_world = m.matrix3.inverse().transpose();
             let shape = match object.shape {
-                Shape::Plane => shape_code::PLANE,
-                Shape::Box => shape_code::BOX,
-                Shape::Sphere => shape_code::SPHERE,
-                Shape::Mesh(_) => shape_code::MESH,
+                ObjectShape::Plane => shape_code::PLANE,
+                ObjectShape::Box => shape_code::BOX,
+                ObjectShape::Sphere => shape_code::SPHERE,
+                ObjectShape::Mesh(_) => shape_code::MESH,
             };
             objects.push(ObjectData {
                 world_to_local: columns(world_to_local.matrix3),
@@ -422,8 +422,8 @@ impl SceneData {
             };
             match object.shape {
                 // Ray-cast by the shading pass: nothing to rasterise.
-                Shape::Plane | Shape::Box | Shape::Sphere => {}
-                Shape::Mesh(i) => {
+                ObjectShape::Plane | ObjectShape::Box | ObjectShape::Sphere => {}
+                ObjectShape::Mesh(i) => {
                     if let Some(mesh) = scene.meshes.get(i).filter(|_| with_meshes) {
                         push_mesh(mesh, &m, &normal_to_world, &mut push);
                     }
@@ -439,7 +439,7 @@ impl SceneData {
                     .lights
                     .iter()
                     // Textured quads have their own buffer (light_texture.rs).
-                    .filter(|l| crate::light_texture::light_texture(l).is_none())
+                    .filter(|l| l.texture.is_none())
                     .map(LightData::new)
                     .collect();
                 lights.sort_by_key(|l| l.convex == 0);
@@ -462,7 +462,7 @@ impl SceneData {
 /// geometric normal (f64 cross product). Out-of-range indices (which the scene loader rejects)
 /// are skipped rather than panicking.
 fn push_mesh(
-    mesh: &polylight_render::TriangleMesh,
+    mesh: &polylight_scene::TriangleMesh,
     m: &DAffine3,
     normal_to_world: &DMat3,
     push: &mut impl FnMut(DVec3, DVec3, DVec3),
@@ -493,4 +493,9 @@ fn columns(m: DMat3) -> [[f32; 4]; 3] {
         let c = c.as_vec3();
         [c.x, c.y, c.z, 0.0]
     })
+}
+
+/// The bytes of `items`, or of one zeroed item when there are none.
+pub(crate) fn non_empty<T: bytemuck::Pod>(items: &[T]) -> Vec<u8> {
+    if items.is_empty() { vec![0; std::mem::size_of::<T>()] } else { bytemuck::cast_slice(items).to_vec() }
 }

@@ -1,12 +1,10 @@
 //! [`GpuRenderer`]: the device, the two pipelines and the uploaded LTC table.
 
 use crate::error::GpuError;
-use crate::frame::{GpuFrame, GpuRender};
 use crate::gpu_types::{FrameUniform, Vertex, horizon_code};
 use crate::shaders::{SHADE_OVERRIDES, SHADE_WGSL, VISIBILITY_WGSL};
 use crate::table::{TableFormat, table_bytes};
 use polylight::{Fresnel, Horizon, LobeShape, LtcTable, ShadingOptions, SpecularMode};
-use polylight_render::{HdrImage, Scene};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
@@ -177,7 +175,7 @@ impl GpuRenderer {
     ///   in every mode, as `polylight_render::shade_point` does, and so does the sphere
     ///   approximation (it has no per-light form).
     ///
-    /// [`GpuFrame::set_horizon`] and [`GpuFrame::set_specular`] change a prepared frame; its
+    /// [`crate::GpuFrame::set_horizon`] and [`crate::GpuFrame::set_specular`] change a prepared frame; its
     /// table stays the one it was prepared with.
     pub fn set_shading(&mut self, options: &ShadingOptions) {
         if options.table() != self.shading.table() {
@@ -217,24 +215,6 @@ impl GpuRenderer {
     #[must_use]
     pub fn table_format(&self) -> TableFormat {
         self.table_format
-    }
-
-    /// Renders `scene` at `width x height`: linear HDR radiance with the layout of
-    /// `polylight_render::render_cpu` (row-major from the top-left pixel).
-    pub fn render(&self, scene: &Scene, width: u32, height: u32) -> Result<HdrImage, GpuError> {
-        Ok(self.render_detailed(scene, width, height)?.image)
-    }
-
-    /// [`GpuRenderer::render`] with the hit object of every pixel and the count of
-    /// non-finite pixels.
-    pub fn render_detailed(&self, scene: &Scene, width: u32, height: u32) -> Result<GpuRender, GpuError> {
-        self.prepare(scene, width, height)?.draw_and_read_back()
-    }
-
-    /// Uploads `scene` and allocates the targets for `width x height`, ready to draw
-    /// repeatedly (what the benchmarks time).
-    pub fn prepare(&self, scene: &Scene, width: u32, height: u32) -> Result<GpuFrame, GpuError> {
-        GpuFrame::new(self, scene, width, height)
     }
 }
 

@@ -48,6 +48,7 @@ pub mod shading_options;
 pub mod shape;
 pub mod table;
 pub mod texture;
+pub mod viridis;
 
 pub use frame::{FrameError, ShadingFrame};
 pub use ltc::Ltc;
