@@ -6,6 +6,23 @@
 //! `polylight_render::render_cpu` (row-major from the top-left pixel, pixel-centre pinhole
 //! rays), computed with the same math as `polylight_render::shade_point` in f32.
 //!
+//! ## Example
+//!
+//! Render the built-in scene headless and write a PNG (`no_run`: it needs an adapter; on a
+//! machine without one, [`GpuRenderer::new`] returns [`GpuError::NoAdapter`]):
+//!
+//! ```no_run
+//! use polylight_gpu::GpuRenderer;
+//! use polylight_render::{Scene, write_image};
+//!
+//! let renderer = GpuRenderer::new()?;
+//! println!("adapter: {}", renderer.adapter_name());
+//! let scene = Scene::default_scene();
+//! let image = renderer.render(&scene, 640, 360)?; // linear HDR, as render_cpu's
+//! write_image("default.png".as_ref(), &image, scene.camera.exposure_ev)?; // or .exr
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! ## Two passes
 //!
 //! 1. **Mesh visibility** (`shaders/visibility.wgsl`), only for scenes with meshes: the mesh

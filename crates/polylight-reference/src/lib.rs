@@ -6,6 +6,24 @@
 //! `f64` GGX implementation ([`ggx`]), its own polygon geometry, and an
 //! independent quadrature ([`diffuse_quadrature`]) for the diffuse term.
 //!
+//! # Example
+//!
+//! A unit square 1 m above the shading point, facing it (counter-clockwise from below):
+//!
+//! ```
+//! use glam::DVec3;
+//! use polylight_reference::{Query, diffuse_quadrature, specular_mis};
+//!
+//! let vertices = [[-0.5, -0.5], [-0.5, 0.5], [0.5, 0.5], [0.5, -0.5]].map(|[x, y]| DVec3::new(x, y, 1.0));
+//! let view = DVec3::new(0.5, 0.0, 1.0); // normalised internally
+//! let query = Query { vertices: vertices.to_vec(), view, alpha: 0.25, f0: 0.04, two_sided: false };
+//! let specular = specular_mis(&query, 4096, 1)?; // seeded: the same mean every run
+//! let diffuse = diffuse_quadrature(&vertices, false)?;
+//! assert!(specular.mean > 0.0 && specular.stderr < 0.1 * specular.mean);
+//! assert!(diffuse > 0.0 && diffuse < 1.0);
+//! # Ok::<(), polylight_reference::ReferenceError>(())
+//! ```
+//!
 //! # Conventions
 //! - Local shading frame: normal `+z`, shading point at the origin; polygon
 //!   vertices are positions relative to it. View `V` is a unit vector with

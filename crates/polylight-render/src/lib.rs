@@ -11,6 +11,23 @@
 //! - Reading images ([`image_in`]): PNG (sRGB) or EXR (linear, optional variance) into linear
 //!   RGB, for light textures and `polylight compare`.
 //!
+//! ## Example
+//!
+//! Cast the centre pixel's ray into the built-in scene and shade the hit with LTC:
+//!
+//! ```
+//! use polylight::LtcTable;
+//! use polylight_render::{CameraRays, Scene, SceneGeometry, shade_point};
+//!
+//! let scene = Scene::default_scene(); // or Scene::load("scene.toml")?
+//! let rays = CameraRays::new(&scene.camera, 320, 180);
+//! let hit = SceneGeometry::new(&scene).intersect(&rays.ray(160, 90)).expect("the view hits the floor");
+//! let radiance = shade_point(&scene, LtcTable::ggx(), &hit, rays.origin()); // linear RGB
+//! assert!(radiance.is_finite() && radiance.max_element() > 0.0);
+//! let err = Scene::parse("[camera]\nposition = [0, 1]\n", "bad.toml").unwrap_err();
+//! println!("{err}"); // names the file, the line and the field
+//! ```
+//!
 //! ## Scenes
 //!
 //! A TOML format with a camera, glTF-style materials, built-in primitives and polygonal area

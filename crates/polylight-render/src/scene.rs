@@ -30,8 +30,9 @@ use source::Source;
 use std::collections::HashMap;
 use std::path::Path;
 
-/// The built-in default scene's text (`scenes/default.toml` at the repository root).
-pub const DEFAULT_SCENE_TOML: &str = include_str!("../../../scenes/default.toml");
+/// The built-in default scene's text (`scenes/default.toml` at the repository root; the
+/// crate keeps a byte-identical copy in its own folder so that the packaged crate builds).
+pub const DEFAULT_SCENE_TOML: &str = include_str!("../scenes/default.toml");
 
 /// A validated scene: every number finite, every light a valid polygon, every material
 /// reference resolved.

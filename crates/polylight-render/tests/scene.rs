@@ -69,6 +69,17 @@ fn every_scene_in_the_folder_parses_and_validates() {
 }
 
 #[test]
+fn built_in_default_scene_is_the_repository_one() {
+    // The crate ships its own copy (a packaged crate cannot include files outside its folder).
+    let shipped = std::fs::read_to_string(scenes_dir().join("default.toml")).unwrap();
+    assert_eq!(
+        polylight_render::scene::DEFAULT_SCENE_TOML,
+        shipped,
+        "crates/polylight-render/scenes/default.toml must be a copy of scenes/default.toml"
+    );
+}
+
+#[test]
 fn default_scene_has_varied_lights_and_one_crossing_a_surface() {
     let scene = Scene::default_scene();
     assert_eq!(scene, Scene::load(scenes_dir().join("default.toml")).unwrap());

@@ -4,6 +4,23 @@
 //! quadrature ground truth of `polylight-reference`. The core crate and the ground-truth crate
 //! stay independent of each other; only this crate (not published) sees both.
 //!
+//! ## Example
+//!
+//! polylight's closed-form diffuse against the reference's quadrature on seeded configurations
+//! (the check `tests/diffuse.rs` runs on 4000):
+//!
+//! ```
+//! use polylight_reference::diffuse_quadrature;
+//! use polylight_validation::generate_configs;
+//!
+//! for config in generate_configs(32, 11) {
+//!     let ours = polylight::polygon::form_factor(&config.polygon()?, config.sides());
+//!     let truth = diffuse_quadrature(&config.vertices, config.two_sided)?;
+//!     assert!((ours - truth).abs() <= 1e-5 * truth.max(1e-7), "{config}");
+//! }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! - [`published`]: the authors' published 64x64 GGX table, loaded from a path for
 //!   cross-checks only (never shipped).
 //! - [`configs`]: a broad, seeded, deterministic set of shading configurations.

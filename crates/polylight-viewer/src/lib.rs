@@ -4,6 +4,23 @@
 //! the view or the scene changes, an egui panel to edit lights and materials, and the truth
 //! one key away.
 //!
+//! ## Example
+//!
+//! Open the built-in scene in a 960x540 window (`no_run`: it needs a display and an adapter):
+//!
+//! ```no_run
+//! use polylight_render::Scene;
+//! use polylight_viewer::{ViewerOptions, missing_display, run};
+//!
+//! if let Some(why) = missing_display() {
+//!     eprintln!("no window: {why}; `polylight render` works headless");
+//! }
+//! let mut options = ViewerOptions::new(Scene::default_scene());
+//! options.size = (960, 540);
+//! run(options)?; // returns when the window is closed
+//! # Ok::<(), polylight_viewer::ViewerError>(())
+//! ```
+//!
 //! - **Camera** ([`orbit`]): left drag orbits about `look_at`, right (or shift) drag pans,
 //!   the wheel zooms, `R` resets to the scene's camera.
 //! - **Editing** ([`session`], [`light_edit`], [`controls`]): click a light (or an object) to

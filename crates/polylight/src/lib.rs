@@ -4,6 +4,24 @@
 //! Hill and Neubelt, "Real-Time Polygonal-Light Shading with Linearly Transformed Cosines",
 //! ACM Transactions on Graphics 35(4) (SIGGRAPH 2016).
 //!
+//! ## Example
+//!
+//! A 1 m square light 2 m above a floor point, facing down, seen at 45 degrees:
+//!
+//! ```
+//! use glam::DVec3;
+//! use polylight::{LtcTable, Polygon, ShadingFrame, Sides, shade};
+//!
+//! let frame = ShadingFrame::new(DVec3::Y, DVec3::new(0.0, 1.0, 1.0))?; // normal, view
+//! let corners = [[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]]; // counter-clockwise from below
+//! let world = corners.map(|[x, z]| DVec3::new(x, 2.0, z)); // relative to the shading point
+//! let light = Polygon::new(&world.map(|p| frame.to_local(p)))?;
+//! let alpha = 0.5 * 0.5; // perceptual roughness 0.5; f0 = 0.04 (dielectric)
+//! let s = shade(LtcTable::ggx(), alpha, 0.04, frame.local_view(), &light, Sides::One);
+//! assert!(s.specular > 0.0 && s.diffuse > 0.0 && s.diffuse < 1.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! ## Conventions (stated once, used everywhere)
 //! - **Local shading frame**: normal +z, shading point at the origin, view `V` in the
 //!   xz-plane with `V.x >= 0` and `V.z > 0`. [`ShadingFrame`] builds it from world vectors.
