@@ -25,7 +25,7 @@
 //! let radiance = shade_point(&scene, LtcTable::ggx(), &hit, rays.origin()); // linear RGB
 //! assert!(radiance.is_finite() && radiance.max_element() > 0.0);
 //! let err = Scene::parse("[camera]\nposition = [0, 1]\n", "bad.toml").unwrap_err();
-//! println!("{err}"); // names the file, the line and the field
+//! assert!(err.to_string().starts_with("bad.toml:2: camera.position: ")); // file, line, field
 //! ```
 //!
 //! ## Scenes
