@@ -11,6 +11,23 @@
 //!   `polylight-reference`.
 //! - Images and image files ([`HdrImage`], [`image_in`], [`image_out`], [`tonemap_table`]):
 //!   from [`polylight_scene`], re-exported here at their former paths.
+//!
+//! ## Example
+//!
+//! Cast the centre pixel's ray into the built-in scene and shade the hit with LTC:
+//!
+//! ```
+//! use polylight::ShadingOptions;
+//! use polylight_render::{CameraRays, Scene, SceneGeometry, shade_point};
+//!
+//! let scene = Scene::default_scene(); // or Scene::load("scene.toml")?
+//! let rays = CameraRays::new(&scene.camera, 320, 180);
+//! let hit = SceneGeometry::new(&scene).intersect(&rays.ray(160, 90)).expect("the view hits the floor");
+//! let radiance = shade_point(&scene, &ShadingOptions::default(), &hit, rays.origin()); // linear RGB
+//! assert!(radiance.is_finite() && radiance.max_element() > 0.0);
+//! let err = Scene::parse("[camera]\nposition = [0, 1]\n", "bad.toml").unwrap_err();
+//! assert!(err.to_string().starts_with("bad.toml:2: camera.position: ")); // file, line, field
+//! ```
 
 pub mod camera_ray;
 pub mod cpu;

@@ -10,6 +10,17 @@
 //! - Comparing images ([`compare`]): the per-pixel relative error and its statistics, the one
 //!   metric of `polylight compare` and the viewer's difference mode.
 //!
+//! ## Example
+//!
+//! ```
+//! use polylight_scene::Scene;
+//!
+//! let scene = Scene::default_scene(); // or Scene::load("scene.toml")?
+//! assert_eq!(scene.lights.len(), 4);
+//! let err = Scene::parse("[camera]\nposition = [0, 1]\n", "bad.toml").unwrap_err();
+//! assert!(err.to_string().starts_with("bad.toml:2: camera.position: ")); // file, line, field
+//! ```
+//!
 //! The CPU renderer (`polylight-render`) and the GPU renderer (`polylight-gpu`) both read scenes
 //! from here, so that neither pulls in the other.
 //!
