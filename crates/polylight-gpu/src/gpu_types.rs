@@ -10,6 +10,7 @@ use glam::{DAffine3, DMat3, DVec3};
 use polylight::brdf::Ggx;
 use polylight::polygon::MAX_VERTICES;
 use polylight_render::{Camera, Light, Material, Scene, Shape};
+pub use polylight_wgsl::{ShapeLightData, is_convex, shape_light_flags, shape_light_kind};
 
 /// WGSL `Frame`: the pinhole camera of `polylight_render::CameraRays` and the light count.
 #[repr(C)]
@@ -187,74 +188,16 @@ pub struct LightData {
 }
 
 impl LightData {
-    /// From a scene light.
+    /// From a scene light ([`polylight_wgsl::LightData::from_polygon`]: the same struct).
     #[must_use]
     pub fn new(light: &Light) -> Self {
-        let n = light.vertices.len().min(MAX_VERTICES);
-        let centroid = light.vertices[..n].iter().copied().sum::<DVec3>() / n as f64;
-        let mut offsets = [[0.0; 4]; MAX_VERTICES];
-        let mut radius = 0.0f64;
-        for (o, v) in offsets.iter_mut().zip(&light.vertices) {
-            let d = *v - centroid;
-            radius = radius.max(d.length());
-            *o = [d.x as f32, d.y as f32, d.z as f32, 0.0];
-        }
-        Self {
-            radiance: f32x3(light.radiance()),
-            vertex_count: n as u32,
-            normal: f32x3(light.normal()),
-            two_sided: u32::from(light.two_sided),
-            centroid: f32x3(centroid),
-            convex: u32::from(is_convex(&light.vertices[..n], light.normal())),
-            // Rounded up by one part in 2^23 so no f32 offset is longer.
-            radius: (radius * (1.0 + 1.2e-7)) as f32,
-            pad0: 0,
-            pad1: 0,
-            pad2: 0,
-            offsets,
-        }
+        bytemuck::cast(polylight_wgsl::LightData::from_polygon(
+            &light.vertices,
+            light.normal(),
+            light.two_sided,
+            light.radiance(),
+        ))
     }
-}
-
-/// Whether the planar polygon `vertices` (normal `normal`) is convex: every turn is to the
-/// same side of `normal` (none strictly against it, collinear vertices allowed) and the
-/// exterior angles add up to one full turn (which rules out star polygons such as a
-/// pentagram). A line then crosses its boundary at most twice, which the shader's convex
-/// clipping path relies on; anything else takes the general path.
-#[must_use]
-pub fn is_convex(vertices: &[DVec3], normal: DVec3) -> bool {
-    let n = vertices.len();
-    if n < 3 {
-        return false;
-    }
-    let mut turning = 0.0;
-    for i in 0..n {
-        let (a, b, c) = (vertices[i], vertices[(i + 1) % n], vertices[(i + 2) % n]);
-        let (e0, e1) = (b - a, c - b);
-        let sin = e0.cross(e1).dot(normal);
-        if sin < 0.0 {
-            return false;
-        }
-        turning += sin.atan2(e0.dot(e1));
-    }
-    (turning - std::f64::consts::TAU).abs() < 1e-6
-}
-
-/// WGSL `SHAPE_LIGHT_*` codes ([`ShapeLightData::kind`]).
-pub mod shape_light_kind {
-    /// A tube (cylinder about a segment).
-    pub const TUBE: u32 = 0;
-    /// An ellipse or disk.
-    pub const ELLIPSE: u32 = 1;
-    /// A sphere.
-    pub const SPHERE: u32 = 2;
-}
-
-/// WGSL `SHAPE_LIGHT_*` flag bits ([`ShapeLightData::flags`]).
-pub mod shape_light_flags {
-    /// The ellipse emits on both sides. (No bit for a tube's end caps: the core shades open
-    /// and capped ends alike, `polylight::shape::tube`, so the shader has nothing to read.)
-    pub const TWO_SIDED: u32 = 1;
 }
 
 /// WGSL `Frame.horizon` codes: how polygon lights meet the horizon
@@ -273,59 +216,6 @@ pub fn horizon_code_of(horizon: polylight::Horizon) -> u32 {
     match horizon {
         polylight::Horizon::Clip => horizon_code::CLIP,
         polylight::Horizon::SphereApproximation => horizon_code::SPHERE_APPROXIMATION,
-    }
-}
-
-/// WGSL `ShapeLight`: one tube, ellipse (disk) or sphere light in world space (shaders/shape_lights.wgsl).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct ShapeLightData {
-    /// Emitted radiance `color * intensity`.
-    pub radiance: [f32; 3],
-    /// A [`shape_light_kind`].
-    pub kind: u32,
-    /// Tube: `p0`; ellipse and sphere: the centre.
-    pub a: [f32; 3],
-    /// Tube and sphere radius (0 for ellipses).
-    pub radius: f32,
-    /// Tube: `p1 - p0` (the f64 difference, rounded); ellipse: `axis_u`.
-    pub b: [f32; 3],
-    /// [`shape_light_flags`].
-    pub flags: u32,
-    /// Ellipse: `axis_v`.
-    pub c: [f32; 3],
-    /// Padding to 64 bytes.
-    pub pad0: u32,
-}
-
-impl ShapeLightData {
-    /// From a validated world-space shape and its radiance (what `polylight_render`'s scene
-    /// shape light holds).
-    #[must_use]
-    pub fn new(shape: &polylight::shape::Shape, radiance: DVec3) -> Self {
-        use polylight::shape::Shape as S;
-        let (kind, a, radius, b, flags, c) = match shape {
-            S::Tube(t) => (shape_light_kind::TUBE, t.p0(), t.radius(), t.p1() - t.p0(), 0, DVec3::ZERO),
-            S::Ellipse(e) => (
-                shape_light_kind::ELLIPSE,
-                e.center(),
-                0.0,
-                e.axis_u(),
-                if e.sides() == polylight::Sides::Two { shape_light_flags::TWO_SIDED } else { 0 },
-                e.axis_v(),
-            ),
-            S::Sphere(s) => (shape_light_kind::SPHERE, s.center(), s.radius(), DVec3::ZERO, 0, DVec3::ZERO),
-        };
-        Self {
-            radiance: f32x3(radiance),
-            kind,
-            a: f32x3(a),
-            radius: radius as f32,
-            b: f32x3(b),
-            flags,
-            c: f32x3(c),
-            pad0: 0,
-        }
     }
 }
 

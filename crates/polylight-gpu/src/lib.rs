@@ -6,13 +6,22 @@
 //! `polylight_render::render_cpu` (row-major from the top-left pixel, pixel-centre pinhole
 //! rays), computed with the same math as `polylight_render::shade_point` in f32.
 //!
+//! ## WGSL sources
+//!
+//! The shading math (table lookup, polygon clipping and edge integrals, per-light specular,
+//! shape lights, textured quads' fetch, the sphere approximation) is `polylight-wgsl`'s WGSL
+//! modules, the same ones other renderers import; this crate's `shaders/` hold the entry
+//! points, bindings, the analytic ray cast and the light loops over its buffers, and import
+//! those modules by WESL `import` lines. `build.rs` composes both passes into plain WGSL
+//! ([`shaders`]).
+//!
 //! ## Two passes
 //!
-//! 1. **Mesh visibility** (`shaders/visibility.wgsl`), only for scenes with meshes: the mesh
+//! 1. **Mesh visibility** (`shaders/visibility.wesl`), only for scenes with meshes: the mesh
 //!    triangles are rasterised with the interpolated normal (two-sided like the CPU's) and
 //!    `frag_depth = 1 / (1 + t)` (depth compare Greater) into a G-buffer of world normal and
 //!    ray distance `t` (Rgba32Float) and object index + 1 (R32Uint, 0 = nothing).
-//! 2. **Shading** (`shaders/hit.wgsl` + `shaders/shade.wgsl`): a full-screen triangle; each
+//! 2. **Shading** (`shaders/hit.wesl` + `shaders/shade.wesl`): a full-screen triangle; each
 //!    pixel recomputes its ray exactly as `CameraRays` does and intersects every analytic
 //!    primitive (plane square, box, sphere) in its local space (eye transformed on the host in
 //!    f64), keeping the nearest hit, the mesh G-buffer's included, so silhouettes and normals
@@ -26,14 +35,14 @@
 //!    (the host tests each, [`gpu_types::is_convex`]) take a branch-free path of `2 N + 3` edge
 //!    integrals whether or not a clip cuts; other lights the general one (star terms).
 //!    Specular is `I (f0 norm + (1 - f0) fresnel)` per channel, or per light (below). Textured quads
-//!    (`shaders/texture.wgsl`, [`light_texture`]) take the convex path with vector sums: the
+//!    (`shaders/texture.wesl`, [`light_texture`]) take the convex path with vector sums: the
 //!    integral is its z, the sum itself the lobe's average direction, whose hit on the light's
 //!    plane (inverse bilinear) and blur pick the prefiltered texel (Heitz et al. 2016, section
 //!    5.2), exactly as `polylight::texture::shade_textured`. Output: Rgba32Float, rgb the
 //!    radiance, alpha the object index + 1, negated where the radiance was not finite (then
 //!    written as 0 and counted in [`GpuRender::non_finite_pixels`]). Every pixel is written.
 //!
-//! **Shape lights** (`shaders/{line,ellipse,horizon,shapes,shape_lights}.wgsl`): tubes, disks,
+//! **Shape lights** (polylight-wgsl's `line`, `ellipse`, `horizon` and `shapes` modules; `shaders/shape_lights.wesl`): tubes, disks,
 //! ellipses and spheres (`Scene::shape_lights`) in their own buffer, sorted by kind (one loop
 //! per kind, no branch on the kind inside: llvmpipe runs both sides of a branch in a loop, and
 //! a dispatch made every shape light cost all three kinds; sorted, each costs 0.6-1.3x a
@@ -48,12 +57,12 @@
 //!
 //! **Horizon** ([`GpuRenderer::set_horizon`], [`GpuFrame::set_horizon`]): polygon lights are
 //! clipped exactly (`polylight::Horizon::Clip`, the default) or shaded by the sphere
-//! approximation (`Horizon::SphereApproximation`, `shaders/sphere_approximation.wgsl`: the
+//! approximation (`Horizon::SphereApproximation`, `shaders/sphere_approximation.wesl`: the
 //! unclipped transformed polygon's vector form factor through the same closed form), a uniform
 //! flag, so switching needs no new pipeline.
 //!
 //! **Specular** ([`GpuRenderer::set_specular`], [`GpuFrame::set_specular`]): the table's split
-//! (`polylight::SpecularMode::TABLE`, the default) or per light (`shaders/per_light.wgsl`,
+//! (`polylight::SpecularMode::TABLE`, the default) or per light (polylight-wgsl's `per_light` module,
 //! `polylight::per_light` in f32): the clipped paths sum the specular contour as a vector form
 //! factor `F` (its z is the integral), and `L = M F` gives each light's Schlick weight and the
 //! GGX lobe's ratio to the LTC there, blended by the light's share of the lobe. Pipeline

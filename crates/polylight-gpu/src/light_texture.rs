@@ -1,5 +1,5 @@
 //! Textured quad lights on the GPU (Heitz et al. 2016, section 5.2): the host side of
-//! `shaders/texture.wgsl`.
+//! `shaders/texture.wesl`.
 //!
 //! ## Layout
 //!

@@ -4,7 +4,7 @@ use crate::error::GpuError;
 use crate::frame::{GpuFrame, GpuRender};
 use crate::gpu_types::{FrameUniform, Vertex, horizon_code};
 use crate::shaders::{SHADE_OVERRIDES, SHADE_WGSL, VISIBILITY_WGSL};
-use crate::table::{TableFormat, table_bytes};
+use crate::table::TableFormat;
 use polylight::{Fresnel, Horizon, LobeShape, LtcTable, SpecularMode};
 use polylight_render::{HdrImage, Scene};
 use std::collections::HashMap;
@@ -243,48 +243,7 @@ fn upload_table(
     table: &LtcTable,
     format: TableFormat,
 ) -> (wgpu::TextureView, wgpu::Sampler) {
-    let size = table.size() as u32;
-    let extent = wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 2 };
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("ltc table"),
-        size: extent,
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: format.wgpu(),
-        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-        view_formats: &[],
-    });
-    queue.write_texture(
-        wgpu::TexelCopyTextureInfo {
-            texture: &texture,
-            mip_level: 0,
-            origin: wgpu::Origin3d::ZERO,
-            aspect: wgpu::TextureAspect::All,
-        },
-        &table_bytes(table, format),
-        wgpu::TexelCopyBufferLayout {
-            offset: 0,
-            bytes_per_row: Some(size * format.texel_bytes()),
-            rows_per_image: Some(size),
-        },
-        extent,
-    );
-    let view = texture.create_view(&wgpu::TextureViewDescriptor {
-        label: Some("ltc table"),
-        dimension: Some(wgpu::TextureViewDimension::D2Array),
-        ..Default::default()
-    });
-    let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-        label: Some("ltc table"),
-        address_mode_u: wgpu::AddressMode::ClampToEdge,
-        address_mode_v: wgpu::AddressMode::ClampToEdge,
-        address_mode_w: wgpu::AddressMode::ClampToEdge,
-        mag_filter: wgpu::FilterMode::Linear,
-        min_filter: wgpu::FilterMode::Linear,
-        ..Default::default()
-    });
-    (view, sampler)
+    polylight_wgsl::table::create_table_texture(device, queue, table, format)
 }
 
 fn entry(binding: u32, visibility: wgpu::ShaderStages, ty: wgpu::BindingType) -> wgpu::BindGroupLayoutEntry {

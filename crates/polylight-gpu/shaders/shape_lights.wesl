@@ -2,24 +2,10 @@
 // frame and integrated by shapes.wgsl, as polylight_render::shade_point does with
 // Shape::relative_to + Shape::{specular, diffuse}.
 
-// One tube, ellipse (disk) or sphere light, world space. Host twin: gpu_types::ShapeLightData.
-struct ShapeLight {
-    // Emitted radiance color * intensity.
-    radiance: vec3<f32>,
-    // SHAPE_LIGHT_TUBE, SHAPE_LIGHT_ELLIPSE or SHAPE_LIGHT_SPHERE.
-    kind: u32,
-    // Tube: p0; ellipse and sphere: the centre.
-    a: vec3<f32>,
-    // Tube and sphere radius.
-    radius: f32,
-    // Tube: p1 - p0 (f64 difference on the host); ellipse: axis_u.
-    b: vec3<f32>,
-    // SHAPE_LIGHT_TWO_SIDED (ellipses).
-    flags: u32,
-    // Ellipse: axis_v.
-    c: vec3<f32>,
-    pad0: u32,
-}
+import package::common::frame;
+import polylight::shapes::{ShapeLight, SHAPE_LIGHT_TWO_SIDED, shape_clamp, tube_integrate};
+import polylight::ellipse::{ellipse_integrate, sphere_diffuse, sphere_integrate};
+
 
 @group(0) @binding(8) var<storage, read> shape_lights: array<ShapeLight>;
 

@@ -4,6 +4,8 @@
 // the ellipse to an ellipse, whose cone has a closed-form vector form factor; the horizon is the
 // sphere with the same vector form factor (horizon.wgsl).
 
+import package::horizon::{clipped_cap_form_factor, sphere_form_factor};
+
 // -eps, the negative eigenvalue of the cone: the root of the secular equation
 // s(eps) = eps (1 + a x0^2 / (a + eps) + b y0^2 / (b + eps)) = 1 in [1 / (1 + x0^2 + y0^2), 1]
 // (polylight::shape::ellipse::negative_eigenvalue). s is increasing and concave, so Newton from

@@ -10,6 +10,8 @@
 // Compiled in by the pipeline overrides below (renderer::ShadeVariant, from the renderer's
 // polylight::SpecularMode); with both false light_specular is the table's
 // `specular_albedo * I`, the same bits as before this file existed.
+
+import package::table::{LtcEntry, apply_m_inv};
 override SHADE_PER_LIGHT_FRESNEL: bool = false;
 override SHADE_PER_LIGHT_LOBE: bool = false;
 

@@ -2,6 +2,8 @@
 // the unit plane square, the cube and the sphere. Part of the shading module (the shading pass
 // casts each pixel's ray against every analytic object itself).
 
+import package::common::{frame, objects};
+
 // polylight_render::intersect::T_MIN.
 const T_MIN: f32 = 1e-9;
 const F32_MAX: f32 = 3.4028235e38;

@@ -3,6 +3,12 @@
 // Horizon::SphereApproximation) and shade_with's diffuse. Uses shade.wgsl's light buffer and
 // horizon.wgsl's edge_vector_from and sphere_form_factor.
 
+import package::common::frame;
+import package::shade_bindings::lights;
+import polylight::table::apply_m_inv;
+import polylight::polygon::light_setup;
+import polylight::horizon::{edge_vector_from, sphere_form_factor};
+
 // (diffuse, specular) of light i at p in the frame (t1, t2, n): the unclipped polygon's vector
 // form factor, under I and under M^-1, oriented toward the emitting side, through
 // sphere_form_factor (Heitz and Hill 2017's clipless horizon; horizon.wgsl). Same zeros as

@@ -4,6 +4,8 @@
 // here: the shading pass casts each pixel's ray against them exactly (hit.wgsl).
 // Output: G-buffer (world normal, t) and object index + 1 (0 = no mesh hit).
 
+import package::common::{frame, camera_ray};
+
 // Clip-space near plane (world units). Only triangles closer than this to the eye are
 // clipped; the depth itself comes from the ray distance t.
 const NEAR: f32 = 1e-4;

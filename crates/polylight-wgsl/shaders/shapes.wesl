@@ -2,11 +2,33 @@
 // line.wgsl, ellipse.wgsl and horizon.wgsl hold the math). Everything in the local shading
 // frame (normal +z), positions relative to the shading point.
 
-// Host twin: gpu_types::shape_light_kind.
+import package::ellipse::{disk_integrate, ellipse_integrate, sphere_diffuse, sphere_integrate};
+import package::line::{line_integral_near_unit, line_scale};
+
+// One tube, ellipse (disk) or sphere light, world space. Host twin: polylight_wgsl::ShapeLightData.
+struct ShapeLight {
+    // Emitted radiance color * intensity.
+    radiance: vec3<f32>,
+    // SHAPE_LIGHT_TUBE, SHAPE_LIGHT_ELLIPSE or SHAPE_LIGHT_SPHERE.
+    kind: u32,
+    // Tube: p0; ellipse and sphere: the centre.
+    a: vec3<f32>,
+    // Tube and sphere radius.
+    radius: f32,
+    // Tube: p1 - p0 (f64 difference on the host); ellipse: axis_u.
+    b: vec3<f32>,
+    // SHAPE_LIGHT_TWO_SIDED (ellipses).
+    flags: u32,
+    // Ellipse: axis_v.
+    c: vec3<f32>,
+    pad0: u32,
+}
+
+// Host twin: polylight_wgsl::shape_light_kind.
 const SHAPE_LIGHT_TUBE: u32 = 0u;
 const SHAPE_LIGHT_ELLIPSE: u32 = 1u;
 const SHAPE_LIGHT_SPHERE: u32 = 2u;
-// Flag bits (gpu_types::shape_light_flags): the ellipse is two-sided. (Tubes carry no caps bit:
+// Flag bits (polylight_wgsl::shape_light_flags): the ellipse is two-sided. (Tubes carry no caps bit:
 // see tube_integrate.)
 const SHAPE_LIGHT_TWO_SIDED: u32 = 1u;
 
