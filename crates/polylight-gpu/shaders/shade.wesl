@@ -11,9 +11,9 @@ import package::shade_bindings::{Material, gbuffer_normal_t, gbuffer_object, lig
 import package::shape_lights::{SHADE_ELLIPSE_LIGHTS, SHADE_SPHERE_LIGHTS, SHADE_TUBE_LIGHTS, shade_shape_lights};
 import package::sphere_approximation::shade_sphere_approximation;
 import package::texture::shade_textured_lights;
-import polylight::frame::any_orthonormal;
+import polylight::frame::shading_frame;
 import polylight::per_light::{light_specular, per_light_lobe};
-import polylight::polygon::{PolygonIntegrals, Stage2, crossing, edge_vector_fast_from, edge_z_from, light_setup, polygon_integrals, stage2_piece};
+import polylight::polygon::{PolygonIntegrals, convex_clip_edge, convex_clip_finish, convex_clip_start, crossing, edge_vector_fast_from, edge_z_from, light_setup, polygon_integrals};
 import polylight::table::{apply_m_inv, ltc_lookup};
 
 
@@ -150,60 +150,27 @@ fn integrate_light(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<f
 
 
 // integrate_light for a convex light (same conventions and zeros), with the polygon scaled by
-// its centroid distance plus radius instead of a loop over its vertices (light_setup).
+// its centroid distance plus radius instead of a loop over its vertices (light_setup), by
+// polylight-wgsl's convex clipper (polylight::polygon::convex_integrals' loop, on the light
+// buffer, reading only the vertices it uses).
 fn integrate_convex(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<f32>, m_inv: vec4<f32>) -> PolygonIntegrals {
     let count = min(lights[i].vertex_count, 16u);
     let setup = light_setup(lights[i].two_sided != 0u, lights[i].centroid, lights[i].normal, lights[i].offsets[0].xyz, lights[i].radius, p, t1, t2, n, m_inv);
-    let lit = setup.lit;
-    let side = setup.side;
-    let largest = setup.largest;
-    let local = setup.local;
-    let base = setup.base;
-    let specular_base = setup.specular_base;
-    var diffuse = 0.0;
-    var points = 0u;
-    var x1 = vec3<f32>(0.0);
-    var y1 = vec3<f32>(0.0);
-    var found_x1 = false;
-    var found_y1 = false;
-    var stage2 = Stage2(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, false);
-    var a = local * lights[i].offsets[0].xyz;
+    var clip = convex_clip_start();
+    var a = setup.local * lights[i].offsets[0].xyz;
     // Do-while: a light has at least 3 vertices.
     var k = 0u;
     loop {
-        let b = local * lights[i].offsets[select(k + 1u, 0u, k + 1u == count)].xyz;
-        let a_in = base.z + a.z >= 0.0;
-        let b_in = base.z + b.z >= 0.0;
-        let x = crossing(base, a, b);
-        let r0 = select(x, a, a_in);
-        let r1 = select(x, b, b_in);
-        let on = a_in || b_in;
-        points += u32(a_in) + u32(a_in != b_in);
-        diffuse += select(0.0, edge_z_from(base + r0, r1 - r0), on);
-        x1 = select(x1, x, a_in && !b_in);
-        found_x1 = found_x1 || (a_in && !b_in);
-        y1 = select(y1, x, b_in && !a_in);
-        found_y1 = found_y1 || (b_in && !a_in);
-        stage2 = stage2_piece(stage2, on, specular_base, m_inv, r0, r1);
+        let b = setup.local * lights[i].offsets[select(k + 1u, 0u, k + 1u == count)].xyz;
+        clip = convex_clip_edge(clip, setup, m_inv, a, b);
         a = b;
         continuing {
             k++;
             break if k >= count;
         }
     }
-    // The horizon's closing segment, in both stages.
-    let closes = found_x1 && found_y1;
-    diffuse += select(0.0, edge_z_from(base + x1, y1 - x1), closes);
-    stage2 = stage2_piece(stage2, closes, specular_base, m_inv, x1, y1);
-    let x2 = stage2.exit;
-    let y2 = stage2.entry;
-    let specular = stage2.sum
-        + select(vec3<f32>(0.0), edge_vector_fast_from(specular_base + x2, y2 - x2), stage2.found_exit && stage2.found_entry);
-    // Seen from the origin, a light lit from its front is counter-clockwise: flip it. Fewer
-    // than 3 horizon points: no area, 0 (transformed_form_factor); lights entirely below the
-    // horizon have none.
-    let orientation = select(1.0, -1.0, side > 0.0);
-    return polygon_integrals(lit && points >= 3u && largest > 0.0, orientation, diffuse, specular);
+    let sums = convex_clip_finish(clip, setup, m_inv);
+    return polygon_integrals(sums.lit, sums.orientation, sums.diffuse.z, sums.specular);
 }
 
 // Pipeline-overridable switches (`crate::renderer::ShadeVariant`, `crate::shaders::SHADE_OVERRIDES`):
@@ -226,14 +193,11 @@ fn shade(p: vec3<f32>, normal: vec3<f32>, material: Material) -> vec3<f32> {
     if !(cos_v > 0.0) {
         return vec3<f32>(0.0);
     }
-    var t1 = v - n * cos_v;
-    let l = length(t1);
-    if l > 0.0 {
-        t1 = t1 / l;
-    } else {
-        t1 = any_orthonormal(n);
-    }
-    let t2 = cross(n, t1);
+    // The same n.v again (one value after inlining).
+    let local_frame = shading_frame(n, v);
+    let t1 = local_frame.t1;
+    let t2 = local_frame.t2;
+    let l = local_frame.sin_v;
     let entry = ltc_lookup(ltc_table, ltc_sampler, material.roughness, cos_v);
     let specular_albedo = material.f0 * entry.norm + (vec3<f32>(1.0) - material.f0) * entry.fresnel;
     // Per-light specular (per_light.wgsl) for the clipped polygon lights below, when compiled in.

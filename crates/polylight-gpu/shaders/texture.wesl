@@ -12,7 +12,7 @@
 
 import package::common::not_finite;
 import polylight::table::apply_m_inv;
-import polylight::polygon::{Light, Stage2, crossing, edge_vector_fast_from, light_setup, stage2_piece};
+import polylight::polygon::{Light, convex_clip_edge, convex_clip_finish, convex_clip_start, light_setup};
 import polylight::texture::tex_fetch;
 
 // One textured quad: its polygon as an untextured light (vertices in texture-coordinate order)
@@ -114,56 +114,28 @@ fn textured_response(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3
         textured.lights[i].light.radius,
         p, t1, t2, n, m_inv,
     );
-    let lit = setup.lit;
-    let side = setup.side;
-    let largest = setup.largest;
-    let local = setup.local;
-    let base = setup.base;
-    let specular_base = setup.specular_base;
-    var diffuse = vec3<f32>(0.0);
-    var points = 0u;
-    var x1 = vec3<f32>(0.0);
-    var y1 = vec3<f32>(0.0);
-    var found_x1 = false;
-    var found_y1 = false;
-    var stage2 = Stage2(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, false);
-    var a = local * textured.lights[i].light.offsets[0].xyz;
+    var clip = convex_clip_start();
+    var a = setup.local * textured.lights[i].light.offsets[0].xyz;
     var k = 0u;
     loop {
-        let b = local * textured.lights[i].light.offsets[select(k + 1u, 0u, k + 1u == count)].xyz;
-        let a_in = base.z + a.z >= 0.0;
-        let b_in = base.z + b.z >= 0.0;
-        let x = crossing(base, a, b);
-        let r0 = select(x, a, a_in);
-        let r1 = select(x, b, b_in);
-        let on = a_in || b_in;
-        points += u32(a_in) + u32(a_in != b_in);
-        diffuse += select(vec3<f32>(0.0), edge_vector_fast_from(base + r0, r1 - r0), on);
-        x1 = select(x1, x, a_in && !b_in);
-        found_x1 = found_x1 || (a_in && !b_in);
-        y1 = select(y1, x, b_in && !a_in);
-        found_y1 = found_y1 || (b_in && !a_in);
-        stage2 = stage2_piece(stage2, on, specular_base, m_inv, r0, r1);
+        let b = setup.local * textured.lights[i].light.offsets[select(k + 1u, 0u, k + 1u == count)].xyz;
+        clip = convex_clip_edge(clip, setup, m_inv, a, b);
         a = b;
         continuing {
             k++;
             break if k >= count;
         }
     }
-    let closes = found_x1 && found_y1;
-    diffuse += select(vec3<f32>(0.0), edge_vector_fast_from(base + x1, y1 - x1), closes);
-    stage2 = stage2_piece(stage2, closes, specular_base, m_inv, x1, y1);
-    let x2 = stage2.exit;
-    let y2 = stage2.entry;
-    let specular = stage2.sum
-        + select(vec3<f32>(0.0), edge_vector_fast_from(specular_base + x2, y2 - x2), stage2.found_exit && stage2.found_entry);
-    let orientation = select(1.0, -1.0, side > 0.0);
-    let ok = lit && points >= 3u && largest > 0.0;
+    let sums = convex_clip_finish(clip, setup, m_inv);
+    let ok = sums.lit;
     // The lobes' average directions, pointing to the light.
-    let d_dir = orientation * diffuse;
-    let s_dir = orientation * specular;
+    let d_dir = sums.orientation * sums.diffuse;
+    let s_dir = sums.orientation * sums.specular;
     let d_integral = select(0.0, max(d_dir.z, 0.0), ok);
     let s_integral = select(0.0, max(s_dir.z, 0.0), ok);
+    let local = setup.local;
+    let base = setup.base;
+    let specular_base = setup.specular_base;
     var out = TexturedResponse(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
     // The quad in both spaces (texture-coordinate order: the light's first four vertices).
     let r0 = local * textured.lights[i].light.offsets[0].xyz;

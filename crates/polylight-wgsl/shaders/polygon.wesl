@@ -178,3 +178,100 @@ fn light_setup(two_sided: bool, centroid: vec3<f32>, normal: vec3<f32>, first_of
     let base = c_local * inv;
     return LightSetup(lit, side, largest, local, base, apply_m_inv(m_inv, base));
 }
+
+// The convex clipper over a light's edges, shared by every convex path (polygon lights and
+// textured quads) and by convex_integrals below: start with convex_clip_start, feed each edge
+// a -> b (consecutive vertices, times the set-up's `local`, so offsets from its `base`) to
+// convex_clip_edge, then close both stages with convex_clip_finish. The diffuse contour is
+// summed as a vector form factor too: its z is the form factor, its direction what a textured
+// quad's fetch needs (unused, the driver's compiler drops x and y).
+struct ConvexClip {
+    diffuse: vec3<f32>,
+    // Sutherland-Hodgman's point count of the horizon-clipped contour (the 3-point rule).
+    points: u32,
+    // The horizon's exit and entry (offsets from base), with whether each was found.
+    x1: vec3<f32>,
+    y1: vec3<f32>,
+    found_x1: bool,
+    found_y1: bool,
+    stage2: Stage2,
+}
+
+fn convex_clip_start() -> ConvexClip {
+    return ConvexClip(vec3<f32>(0.0), 0u, vec3<f32>(0.0), vec3<f32>(0.0), false, false, Stage2(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, false));
+}
+
+// Edge a -> b: cut to the horizon (diffuse piece, exit and entry), then stage 2.
+fn convex_clip_edge(c: ConvexClip, setup: LightSetup, m_inv: vec4<f32>, a: vec3<f32>, b: vec3<f32>) -> ConvexClip {
+    var out = c;
+    let base = setup.base;
+    let a_in = base.z + a.z >= 0.0;
+    let b_in = base.z + b.z >= 0.0;
+    let x = crossing(base, a, b);
+    let r0 = select(x, a, a_in);
+    let r1 = select(x, b, b_in);
+    let on = a_in || b_in;
+    out.points += u32(a_in) + u32(a_in != b_in);
+    out.diffuse += select(vec3<f32>(0.0), edge_vector_fast_from(base + r0, r1 - r0), on);
+    out.x1 = select(out.x1, x, a_in && !b_in);
+    out.found_x1 = out.found_x1 || (a_in && !b_in);
+    out.y1 = select(out.y1, x, b_in && !a_in);
+    out.found_y1 = out.found_y1 || (b_in && !a_in);
+    out.stage2 = stage2_piece(out.stage2, on, setup.specular_base, m_inv, r0, r1);
+    return out;
+}
+
+// A convex light's contour sums as wound: the diffuse and LTC specular vector form factors
+// (times `orientation`, their z are the integrals before clamping), the orientation toward the
+// emitting side (+1 or -1) and whether the light gives anything (`lit`: seen from its lit
+// side, at least 3 horizon points).
+struct ConvexSums {
+    diffuse: vec3<f32>,
+    specular: vec3<f32>,
+    orientation: f32,
+    lit: bool,
+}
+
+// The horizon's closing segment, in both stages, then stage 2's own closing segment. Seen from
+// the origin, a light lit from its front is counter-clockwise: orientation -1. Fewer than 3 horizon
+// points: no area, not lit (transformed_form_factor); lights entirely below the horizon have
+// none.
+fn convex_clip_finish(c: ConvexClip, setup: LightSetup, m_inv: vec4<f32>) -> ConvexSums {
+    let base = setup.base;
+    let specular_base = setup.specular_base;
+    let closes = c.found_x1 && c.found_y1;
+    let diffuse = c.diffuse + select(vec3<f32>(0.0), edge_vector_fast_from(base + c.x1, c.y1 - c.x1), closes);
+    let stage2 = stage2_piece(c.stage2, closes, specular_base, m_inv, c.x1, c.y1);
+    let x2 = stage2.exit;
+    let y2 = stage2.entry;
+    let specular = stage2.sum
+        + select(vec3<f32>(0.0), edge_vector_fast_from(specular_base + x2, y2 - x2), stage2.found_exit && stage2.found_entry);
+    let orientation = select(1.0, -1.0, setup.side > 0.0);
+    return ConvexSums(diffuse, specular, orientation, setup.lit && c.points >= 3u && setup.largest > 0.0);
+}
+
+// The diffuse form factor and LTC specular (PolygonIntegrals) of a convex `light` at p in the
+// frame (t1, t2, n), m_inv the table's M^-1 (ltc_lookup): polylight::polygon::form_factor and
+// transformed_form_factor(.., clip_horizon_first = true) (Heitz et al. 2016, eq. 11, on the
+// contour clipped to the horizon, then through M^-1 and clipped again), with 2 N + 3 edge
+// integrals whether or not a clip cuts. The entry point for a user's own light buffer; the
+// renderer runs the same clipper on its storage buffer without copying a whole Light.
+fn convex_integrals(light: Light, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<f32>, m_inv: vec4<f32>) -> PolygonIntegrals {
+    let count = min(light.vertex_count, 16u);
+    let setup = light_setup(light.two_sided != 0u, light.centroid, light.normal, light.offsets[0].xyz, light.radius, p, t1, t2, n, m_inv);
+    var clip = convex_clip_start();
+    var a = setup.local * light.offsets[0].xyz;
+    // Do-while: a light has at least 3 vertices.
+    var k = 0u;
+    loop {
+        let b = setup.local * light.offsets[select(k + 1u, 0u, k + 1u == count)].xyz;
+        clip = convex_clip_edge(clip, setup, m_inv, a, b);
+        a = b;
+        continuing {
+            k++;
+            break if k >= count;
+        }
+    }
+    let sums = convex_clip_finish(clip, setup, m_inv);
+    return polygon_integrals(sums.lit, sums.orientation, sums.diffuse.z, sums.specular);
+}

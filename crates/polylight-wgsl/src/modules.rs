@@ -10,11 +10,12 @@
 /// `table`: `LtcEntry`, `ltc_lookup` (polylight::LtcTable::lookup's uv mapping on the caller's
 /// texture and sampler) and `apply_m_inv`.
 pub const TABLE: &str = include_str!("../shaders/table.wesl");
-/// `frame`: `any_orthonormal`, the tangent at normal incidence of the local shading frame.
+/// `frame`: the local shading frame (`shading_frame`, `any_orthonormal`).
 pub const FRAME: &str = include_str!("../shaders/frame.wesl");
 /// `polygon`: the `Light` storage format, `light_setup` (the one set-up of a polygon light at
 /// a shading point), horizon crossings, the edge integrals (`edge_vector_fast_from`,
-/// `edge_z_from`) and the convex clipper's second stage (`Stage2`, `stage2_piece`).
+/// `edge_z_from`), the convex clipper (`convex_clip_start`, `convex_clip_edge`,
+/// `convex_clip_finish`) and `convex_integrals`, a whole convex `Light`'s diffuse and specular.
 pub const POLYGON: &str = include_str!("../shaders/polygon.wesl");
 /// `per_light`: per-light Fresnel and lobe (`per_light_lobe`, `light_specular`) behind the
 /// `SHADE_PER_LIGHT_FRESNEL` and `SHADE_PER_LIGHT_LOBE` overrides.
@@ -30,12 +31,15 @@ pub const ELLIPSE: &str = include_str!("../shaders/ellipse.wesl");
 /// `shapes`: the `ShapeLight` storage format, tubes (`tube_integrate`), `shape_clamp` and the
 /// `shape_integrate` dispatch.
 pub const SHAPES: &str = include_str!("../shaders/shapes.wesl");
+/// `sphere_approximation`: polygon lights by the clipless horizon
+/// (`sphere_approximation_integrals` and its edge-by-edge form).
+pub const SPHERE_APPROXIMATION: &str = include_str!("../shaders/sphere_approximation.wesl");
 /// `texture`: the fetch of textured quads (`tex_fetch`, `tex_inverse_bilinear`).
 pub const TEXTURE: &str = include_str!("../shaders/texture.wesl");
 
 /// Every module as `(name, source)`, the names as a composer imports them
 /// (`polylight::<name>`).
-pub const MODULES: [(&str, &str); 9] = [
+pub const MODULES: [(&str, &str); 10] = [
     ("table", TABLE),
     ("frame", FRAME),
     ("polygon", POLYGON),
@@ -44,6 +48,7 @@ pub const MODULES: [(&str, &str); 9] = [
     ("line", LINE),
     ("ellipse", ELLIPSE),
     ("shapes", SHAPES),
+    ("sphere_approximation", SPHERE_APPROXIMATION),
     ("texture", TEXTURE),
 ];
 
@@ -53,11 +58,8 @@ mod package {
 
     macro_rules! module {
         ($name:ident, $file:literal) => {
-            static $name: CodegenModule = CodegenModule {
-                name: $file,
-                source: include_str!(concat!("../shaders/", $file, ".wesl")),
-                submodules: &[],
-            };
+            static $name: CodegenModule =
+                CodegenModule { name: $file, source: include_str!(concat!("../shaders/", $file, ".wesl")), submodules: &[] };
         };
     }
     module!(TABLE, "table");
@@ -68,12 +70,13 @@ mod package {
     module!(LINE, "line");
     module!(ELLIPSE, "ellipse");
     module!(SHAPES, "shapes");
+    module!(SPHERE_APPROXIMATION, "sphere_approximation");
     module!(TEXTURE, "texture");
 
     static ROOT: CodegenModule = CodegenModule {
         name: "polylight",
         source: "",
-        submodules: &[&TABLE, &FRAME, &POLYGON, &PER_LIGHT, &HORIZON, &LINE, &ELLIPSE, &SHAPES, &TEXTURE],
+        submodules: &[&TABLE, &FRAME, &POLYGON, &PER_LIGHT, &HORIZON, &LINE, &ELLIPSE, &SHAPES, &SPHERE_APPROXIMATION, &TEXTURE],
     };
 
     /// The modules as the WESL package `polylight`: add it to a `wesl::Wesl` compiler
