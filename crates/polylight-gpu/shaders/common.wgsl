@@ -62,8 +62,3 @@ fn camera_ray(pixel: vec2<f32>) -> vec3<f32> {
     let sy = (1.0 - 2.0 * pixel.y / frame.height) * frame.tan_half_fov;
     return normalize(frame.forward + frame.right * sx + frame.up * sy);
 }
-
-// Inf or NaN, by the exponent bits (robust to compilers that assume finite floats).
-fn not_finite(x: f32) -> bool {
-    return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
-}

@@ -5,7 +5,8 @@
 // Output: Rgba32Float, rgb = linear radiance, a = object index + 1 (0: nothing hit), negated
 // when the radiance was not finite (then rgb = 0) so the host can count those pixels.
 
-import package::common::{frame, objects, camera_ray, not_finite};
+import package::common::{frame, objects, camera_ray};
+import polylight::float::not_finite;
 import package::hit::{F32_MAX, Hit, SHADE_BOXES, SHADE_PLANES, SHADE_SPHERES, cast_analytic};
 import package::shade_bindings::{Material, gbuffer_normal_t, gbuffer_object, lights, ltc_sampler, ltc_table, materials};
 import package::shape_lights::{SHADE_ELLIPSE_LIGHTS, SHADE_SPHERE_LIGHTS, SHADE_TUBE_LIGHTS, shade_shape_lights};

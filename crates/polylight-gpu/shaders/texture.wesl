@@ -10,7 +10,7 @@
 // between levels), exactly as PrefilteredTexture::sample does in f64: no sampler, so no
 // float32-filterable requirement and no 8-bit filter weights.
 
-import package::common::not_finite;
+import polylight::float::not_finite;
 import polylight::table::apply_m_inv;
 import polylight::polygon::{Light, convex_clip_edge, convex_clip_finish, convex_clip_start, light_setup};
 import polylight::texture::tex_fetch;

@@ -1,5 +1,7 @@
 // Line lights: polylight::shape::line in f32 (pure functions, no bindings).
 
+import package::horizon::HORIZON_PI;
+
 // [lo, hi] narrowed to the s where z0 + s dz >= 0 (polylight::shape::line's keep_nonnegative);
 // empty ranges come back with lo >= hi.
 fn line_keep_nonnegative(range: vec2<f32>, z0: f32, dz: f32) -> vec2<f32> {

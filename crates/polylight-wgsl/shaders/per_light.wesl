@@ -11,6 +11,7 @@
 // polylight::SpecularMode); with both false light_specular is the table's
 // `specular_albedo * I`, the same bits as before this file existed.
 
+import package::float::not_finite;
 import package::table::{LtcEntry, apply_m_inv};
 override SHADE_PER_LIGHT_FRESNEL: bool = false;
 override SHADE_PER_LIGHT_LOBE: bool = false;

@@ -31,6 +31,8 @@ pub const ELLIPSE: &str = include_str!("../shaders/ellipse.wesl");
 /// `shapes`: the `ShapeLight` storage format, tubes (`tube_integrate`), `shape_clamp` and the
 /// `shape_integrate` dispatch.
 pub const SHAPES: &str = include_str!("../shaders/shapes.wesl");
+/// `float`: `not_finite`, Inf or NaN by the exponent bits.
+pub const FLOAT: &str = include_str!("../shaders/float.wesl");
 /// `sphere_approximation`: polygon lights by the clipless horizon
 /// (`sphere_approximation_integrals` and its edge-by-edge form).
 pub const SPHERE_APPROXIMATION: &str = include_str!("../shaders/sphere_approximation.wesl");
@@ -39,7 +41,7 @@ pub const TEXTURE: &str = include_str!("../shaders/texture.wesl");
 
 /// Every module as `(name, source)`, the names as a composer imports them
 /// (`polylight::<name>`).
-pub const MODULES: [(&str, &str); 10] = [
+pub const MODULES: [(&str, &str); 11] = [
     ("table", TABLE),
     ("frame", FRAME),
     ("polygon", POLYGON),
@@ -48,6 +50,7 @@ pub const MODULES: [(&str, &str); 10] = [
     ("line", LINE),
     ("ellipse", ELLIPSE),
     ("shapes", SHAPES),
+    ("float", FLOAT),
     ("sphere_approximation", SPHERE_APPROXIMATION),
     ("texture", TEXTURE),
 ];
@@ -58,8 +61,11 @@ mod package {
 
     macro_rules! module {
         ($name:ident, $file:literal) => {
-            static $name: CodegenModule =
-                CodegenModule { name: $file, source: include_str!(concat!("../shaders/", $file, ".wesl")), submodules: &[] };
+            static $name: CodegenModule = CodegenModule {
+                name: $file,
+                source: include_str!(concat!("../shaders/", $file, ".wesl")),
+                submodules: &[],
+            };
         };
     }
     module!(TABLE, "table");
@@ -70,13 +76,26 @@ mod package {
     module!(LINE, "line");
     module!(ELLIPSE, "ellipse");
     module!(SHAPES, "shapes");
+    module!(FLOAT, "float");
     module!(SPHERE_APPROXIMATION, "sphere_approximation");
     module!(TEXTURE, "texture");
 
     static ROOT: CodegenModule = CodegenModule {
         name: "polylight",
         source: "",
-        submodules: &[&TABLE, &FRAME, &POLYGON, &PER_LIGHT, &HORIZON, &LINE, &ELLIPSE, &SHAPES, &SPHERE_APPROXIMATION, &TEXTURE],
+        submodules: &[
+            &TABLE,
+            &FRAME,
+            &POLYGON,
+            &PER_LIGHT,
+            &HORIZON,
+            &LINE,
+            &ELLIPSE,
+            &SHAPES,
+            &FLOAT,
+            &SPHERE_APPROXIMATION,
+            &TEXTURE,
+        ],
     };
 
     /// The modules as the WESL package `polylight`: add it to a `wesl::Wesl` compiler

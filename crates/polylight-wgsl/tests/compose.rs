@@ -116,18 +116,27 @@ fn a_user_shader_composes_and_validates_both_ways() {
     }
 }
 
-/// Every module, imported whole, composes on its own without mangling into valid WGSL.
+/// Every module, each of its functions imported, composes without mangling into valid WGSL
+/// (WESL leaves a name that no import declares as it is, so a missing import would only show
+/// in the output).
 #[test]
 fn every_module_composes_alone() {
-    for (name, _) in polylight_wgsl::modules::MODULES {
+    for (name, source) in polylight_wgsl::modules::MODULES {
+        let functions: Vec<&str> =
+            source.lines().filter_map(|l| l.strip_prefix("fn ").and_then(|f| f.split('(').next())).collect();
+        assert!(!functions.is_empty(), "{name}: no functions");
         let dir = std::env::temp_dir().join(format!("polylight-wgsl-module-{}-{name}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        std::fs::write(dir.join("main.wesl"), format!("import polylight::{name};\n")).unwrap();
+        std::fs::write(dir.join("main.wesl"), format!("import polylight::{name}::{{{}}};\n", functions.join(", ")))
+            .unwrap();
         let mut compiler = polylight_wgsl::compiler(&dir);
         compiler.set_mangler(wesl::ManglerKind::None).use_stripping(false);
         let wgsl =
             compiler.compile(&"package::main".parse().unwrap()).unwrap_or_else(|e| panic!("{name}: {e}")).to_string();
         std::fs::remove_dir_all(&dir).ok();
+        for f in &functions {
+            assert!(wgsl.contains(&format!("fn {f}(")), "{name}: {f} missing from the output");
+        }
         module(&wgsl);
     }
 }
