@@ -24,37 +24,51 @@
 //!
 //! 1. **Bindings.** The table texture and its sampler, made on your device by
 //!    [`table::create_table_texture`], with [`table::layout_entries`] in your bind group
-//!    layout; and your lights, e.g. an `array<ShapeLight>` storage buffer of
-//!    [`ShapeLightData`]:
+//!    layout; and your lights, e.g. storage buffers of [`LightData`] (polygons, here quads)
+//!    and [`ShapeLightData`] (here tubes):
 //!
 //!    ```wgsl
 //!    @group(0) @binding(0) var ltc_table: texture_2d_array<f32>;
 //!    @group(0) @binding(1) var ltc_sampler: sampler;
-//!    @group(0) @binding(2) var<storage, read> tubes: array<ShapeLight>;
+//!    @group(0) @binding(2) var<storage, read> quads: array<Light>;
+//!    @group(0) @binding(3) var<storage, read> tubes: array<ShapeLight>;
 //!    ```
 //!
 //! 2. **Imports** at the top of the shader:
 //!
 //!    ```wgsl
-//!    import polylight::table::{ltc_lookup, apply_m_inv};
-//!    import polylight::frame::any_orthonormal;
+//!    import polylight::table::ltc_lookup;
+//!    import polylight::frame::shading_frame;
+//!    import polylight::polygon::{Light, convex_integrals};
 //!    import polylight::shapes::{ShapeLight, shape_clamp, tube_integrate};
 //!    ```
 //!
-//! 3. **The call**, in the local shading frame `(t1, t2, n)` (`t1` the view projected on the
-//!    tangent plane, [`polylight`'s conventions]): look the table up once per pixel, then
-//!    integrate each light under `M^-1` (specular) and the identity (diffuse):
+//! 3. **The calls**, in the local shading frame `(t1, t2, n)` of [`polylight`'s conventions]
+//!    (`shading_frame`): look the table up once per pixel, then integrate each light: a
+//!    polygon's diffuse form factor and LTC specular in one call, a shape under `M^-1`
+//!    (specular) and the identity (diffuse). Radiance is
+//!    `L_e (diffuse_color E + (f0 norm + (1 - f0) fresnel) S)`:
 //!
 //!    ```wgsl
-//!    let entry = ltc_lookup(ltc_table, ltc_sampler, roughness, dot(n, v));
+//!    let f = shading_frame(n, v); // n.v > 0
+//!    let entry = ltc_lookup(ltc_table, ltc_sampler, roughness, f.cos_v);
+//!    let albedo = f0 * entry.norm + (1.0 - f0) * entry.fresnel;
+//!    let quad = convex_integrals(quads[0], p, f.t1, f.t2, n, entry.m_inv);
+//!    var rgb = quads[0].radiance * (diffuse_color * quad.diffuse + albedo * quad.specular.z);
 //!    let q = entry.m_inv;
 //!    let m_inv = mat3x3<f32>(vec3(q.x, 0.0, q.y), vec3(0.0, 1.0, 0.0), vec3(q.z, 0.0, q.w));
-//!    let to_local = transpose(mat3x3<f32>(t1, t2, n));
-//!    let p0 = to_local * (tube.a - p);
-//!    let p1 = p0 + to_local * tube.b;
-//!    let specular = shape_clamp(tube_integrate(p0, p1, tube.radius, m_inv));
-//!    let albedo = f0 * entry.norm + (1.0 - f0) * entry.fresnel;
+//!    let to_local = transpose(mat3x3<f32>(f.t1, f.t2, n));
+//!    let p0 = to_local * (tubes[0].a - p);
+//!    let p1 = p0 + to_local * tubes[0].b;
+//!    let specular = shape_clamp(tube_integrate(p0, p1, tubes[0].radius, m_inv));
+//!    let identity = mat3x3<f32>(vec3(1.0, 0.0, 0.0), vec3(0.0, 1.0, 0.0), vec3(0.0, 0.0, 1.0));
+//!    let diffuse = shape_clamp(tube_integrate(p0, p1, tubes[0].radius, identity));
 //!    ```
+//!
+//!    Non-convex
+//!    polygons take the renderer's general clipper, not yet a module (`polylight-gpu`'s
+//!    `integrate_light`); `sphere_approximation_integrals` shades any polygon by the clipless
+//!    horizon.
 //!
 //! and compose it, e.g. in a build script with the shader files in `shaders/`:
 //!
