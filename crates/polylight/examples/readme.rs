@@ -11,7 +11,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let light = Polygon::new(&local)?; // 3..16 vertices, planar, simple
     let (alpha, f0, view) = (0.5 * 0.5, 0.04, frame.local_view()); // alpha = roughness^2
     let s = polylight::shade(LtcTable::ggx(), alpha, f0, view, &light, Sides::Two);
-    let per_light = polylight::specular_with(LtcTable::ggx(), alpha, f0, view, &light, Sides::Two, SpecularMode::PER_LIGHT);
+    let per_light =
+        polylight::specular_with(LtcTable::ggx(), alpha, f0, view, &light, Sides::Two, SpecularMode::PER_LIGHT);
     println!("specular {} (per light {per_light}), diffuse {}", s.specular, s.diffuse);
     Ok(())
 }
