@@ -56,5 +56,6 @@ fn the_difference_modes_viridis_stops_are_the_rust_ones_exactly() {
         })
         .collect();
     assert_eq!(stops, polylight::viridis::STOPS);
-    assert!(!include_str!("../shaders/present.wgsl").contains("fn viridis"), "present.wgsl defines its own viridis");
+    let own = include_str!("../shaders/present.wgsl").lines().any(|l| l.trim_start().starts_with("fn viridis"));
+    assert!(!own, "present.wgsl defines its own viridis");
 }
