@@ -1,5 +1,5 @@
 //! `wgpu-integration --out FILE.png [--width W --height H]`: renders the example scene with
-//! wgpu and writes it as a tonemapped PNG. No GPU adapter: an error message and exit code 1.
+//! wgpu and writes it tonemapped (`x / (1 + x)`, gamma 2.2) as a PNG.
 
 use clap::Parser;
 
@@ -18,9 +18,11 @@ struct Args {
 }
 
 fn main() -> anyhow::Result<()> {
-    let args = Args::parse();
-    let image = wgpu_integration::render(args.width, args.height)?;
-    image.to_rgb8().save(&args.out)?;
-    println!("wrote {} ({}x{})", args.out.display(), args.width, args.height);
+    let Args { out, width, height } = Args::parse();
+    let pixels = wgpu_integration::render(width, height)?;
+    let encode = |x: f32| ((x / (1.0 + x)).powf(1.0 / 2.2) * 255.0 + 0.5) as u8;
+    let rgb = pixels.iter().flat_map(|p| [p[0], p[1], p[2]].map(encode)).collect();
+    image::RgbImage::from_raw(width, height, rgb).expect("width * height pixels").save(&out)?;
+    println!("wrote {} ({width}x{height})", out.display());
     Ok(())
 }

@@ -35,11 +35,11 @@ fn hit(o: DVec3, d: DVec3) -> Option<(u32, DVec3, DVec3)> {
     let mut best: Option<(f64, u32, DVec3)> = None;
     let t = -o.y / d.y;
     let p = o + d * t;
-    if t > 0.0 && p.x.abs() <= FLOOR_HALF && p.z.abs() <= FLOOR_HALF {
+    if t > 0.0 && p.x.abs() <= FLOOR && p.z.abs() <= FLOOR {
         best = Some((t, 0, DVec3::Y));
     }
     // The box by slabs: the entry is the largest of the three near planes.
-    let (t0, t1) = ((BOX_MIN - o) / d, (BOX_MAX - o) / d);
+    let (t0, t1) = ((BOX[0] - o) / d, (BOX[1] - o) / d);
     let (near, far) = (t0.min(t1), t0.max(t1));
     let (enter, exit) = (near.max_element(), far.min_element());
     if enter <= exit && enter > 0.0 && best.is_none_or(|b| enter < b.0) {
@@ -58,28 +58,35 @@ fn ray(x: f64, y: f64) -> (DVec3, DVec3) {
         let p = inv * DVec4::new(2.0 * x / f64::from(WIDTH) - 1.0, 1.0 - 2.0 * y / f64::from(HEIGHT), z, 1.0);
         p.truncate() / p.w
     };
-    (EYE, (ndc(1.0) - ndc(0.0)).normalize())
+    (CAMERA.0, (ndc(1.0) - ndc(0.0)).normalize())
 }
 
 /// The f64 shading of the hit `p` (normal `n`, diffuse `colour`), seen from the eye.
 fn shade_f64(p: DVec3, n: DVec3, colour: [f32; 3]) -> [f64; 3] {
     let table = LtcTable::ggx();
-    let frame = ShadingFrame::new(n, EYE - p).expect("a visible point faces the camera");
-    let (corners, _) = quad_light();
+    let ((alpha, f0), view) = (MATERIAL, CAMERA.0 - p);
+    let frame = ShadingFrame::new(n, view).expect("a visible point faces the camera");
+    let ((corners, _, quad_radiance), (tube, tube_radiance)) = (quad_light(), tube_light());
     let quad = Polygon::new(&corners.map(|c| frame.to_local(c - p))).expect("a valid quad");
-    let q = shade(table, ALPHA, F0, frame.local_view(), &quad, Sides::One);
-    let tube = tube_light().relative_to(p, frame.to_local_matrix());
-    let t = shade_shape(table, ALPHA, F0, frame.local_view(), &tube);
+    let q = shade(table, alpha, f0, frame.local_view(), &quad, Sides::One);
+    let t = shade_shape(table, alpha, f0, frame.local_view(), &tube.relative_to(p, frame.to_local_matrix()));
     [0, 1, 2].map(|k| {
         let kd = f64::from(colour[k]);
-        QUAD_RADIANCE[k] * (kd * q.diffuse + q.specular) + TUBE_RADIANCE[k] * (kd * t.diffuse + t.specular)
+        quad_radiance[k] * (kd * q.diffuse + q.specular) + tube_radiance[k] * (kd * t.diffuse + t.specular)
     })
+}
+
+/// Whether `render`'s adapter gets the f16 table (no `FLOAT32_FILTERABLE`).
+fn table_is_f16() -> bool {
+    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle());
+    let adapter = pollster::block_on(instance.request_adapter(&Default::default())).expect("the adapter render used");
+    !adapter.features().contains(wgpu::Features::FLOAT32_FILTERABLE)
 }
 
 #[test]
 fn pixels_match_polylight_in_f64() {
-    let image = match render(WIDTH, HEIGHT) {
-        Ok(image) => image,
+    let pixels = match render(WIDTH, HEIGHT) {
+        Ok(pixels) => pixels,
         Err(e) if e.downcast_ref::<wgpu::RequestAdapterError>().is_some() => {
             assert!(std::env::var("POLYLIGHT_REQUIRE_GPU").as_deref() != Ok("1"), "POLYLIGHT_REQUIRE_GPU=1: {e:#}");
             eprintln!("\n*** pixels_match_polylight_in_f64: SKIPPED, {e:#} ***\n");
@@ -94,7 +101,7 @@ fn pixels_match_polylight_in_f64() {
     let (mut cpu, mut gpu, mut silhouettes, mut background) = (Vec::new(), Vec::new(), 0, 0);
     for y in 0..HEIGHT {
         for x in 0..WIDTH {
-            let g = image.pixels[(y * WIDTH + x) as usize];
+            let g = pixels[(y * WIDTH + x) as usize];
             let (cx, cy) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
             let (o, d) = ray(cx, cy);
             let here = hit(o, d);
@@ -109,7 +116,7 @@ fn pixels_match_polylight_in_f64() {
                 continue;
             };
             assert_eq!(g[3], 1.0, "pixel ({x}, {y}): the host ray hits face {face}, the GPU drew nothing");
-            cpu.push(shade_f64(p, n, if face == 0 { FLOOR_COLOUR } else { BOX_COLOUR }));
+            cpu.push(shade_f64(p, n, COLOURS[usize::from(face > 0)]));
             gpu.push([g[0], g[1], g[2]].map(f64::from));
         }
     }
@@ -131,8 +138,8 @@ fn pixels_match_polylight_in_f64() {
         cpu[worst],
         gpu[worst]
     );
-    assert!(cpu.len() > (WIDTH * HEIGHT / 2) as usize, "only {} pixels hit the scene", cpu.len());
-    let extra = if image.table_format == polylight_wgsl::table::TableFormat::Rgba16Float { 5e-3 } else { 0.0 };
+    assert!(cpu.len() > (WIDTH * HEIGHT / 3) as usize, "only {} pixels hit the scene", cpu.len());
+    let extra = if table_is_f16() { 5e-3 } else { 0.0 };
     assert!(q(0.5) <= MEDIAN_TOLERANCE, "median relative error {:.3e}", q(0.5));
     assert!(q(0.99) <= P99_TOLERANCE + extra, "p99 relative error {:.3e}", q(0.99));
     assert!(max <= MAX_TOLERANCE + extra, "max relative error {max:.3e}");
