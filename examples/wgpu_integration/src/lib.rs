@@ -76,13 +76,17 @@ fn mesh() -> Vec<[f32; 9]> {
 }
 
 /// Renders the scene at `width` x `height` on the first wgpu adapter: linear RGBA rows from
-/// the top left, alpha 0 where nothing was hit. No adapter: an error whose source is
-/// [`wgpu::RequestAdapterError`].
+/// the top left, alpha 0 where nothing was hit. No adapter (of `WGPU_BACKEND`'s backends,
+/// default all): an error whose source is [`wgpu::RequestAdapterError`].
 pub fn render(width: u32, height: u32) -> anyhow::Result<Vec<[f32; 4]>> {
-    let instance = Instance::new(InstanceDescriptor::new_without_display_handle());
+    let instance = Instance::new(InstanceDescriptor::new_without_display_handle_from_env()); // WGPU_BACKEND etc.
     let adapter = block_on(instance.request_adapter(&Default::default())).context(
-        "no GPU adapter: wgpu found no Vulkan, Metal, DX12 or GL device (without a GPU on Linux, install Mesa's lavapipe)",
+        "no GPU adapter: wgpu found none (on Linux without a GPU, install Mesa's lavapipe, mesa-vulkan-drivers)",
     )?;
+    let usages = adapter.get_texture_format_features(TextureFormat::Rgba32Float).allowed_usages;
+    let info = adapter.get_info();
+    let renderable = usages.contains(TextureUsages::RENDER_ATTACHMENT);
+    anyhow::ensure!(renderable, "GPU adapter {} ({:?}) cannot render to Rgba32Float", info.name, info.backend);
     let required_features = adapter.features() & Features::FLOAT32_FILTERABLE;
     let descriptor = DeviceDescriptor { required_features, ..Default::default() };
     let (device, queue) = block_on(adapter.request_device(&descriptor)).context("opening the GPU device")?;

@@ -11,7 +11,10 @@ struct Uniforms { view_proj: mat4x4<f32>, eye: vec3<f32>, roughness: f32, f0: ve
 @group(0) @binding(1) var ltc_sampler: sampler;
 @group(0) @binding(2) var<uniform> u: Uniforms;
 
-struct Varyings { @builtin(position) clip: vec4<f32>, @location(0) p: vec3<f32>, @location(1) n: vec3<f32>, @location(2) colour: vec3<f32> }
+struct Varyings {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) p: vec3<f32>, @location(1) n: vec3<f32>, @location(2) colour: vec3<f32>,
+}
 
 @vertex
 fn vs_main(@location(0) p: vec3<f32>, @location(1) n: vec3<f32>, @location(2) colour: vec3<f32>) -> Varyings {
@@ -36,7 +39,8 @@ fn fs_main(in: Varyings) -> @location(0) vec4<f32> {
     let p0 = to_local * (u.tube.a - p);
     let p1 = p0 + to_local * u.tube.b;
     let specular = shape_clamp(tube_integrate(p0, p1, u.tube.radius, m_inv));
-    let diffuse = shape_clamp(tube_integrate(p0, p1, u.tube.radius, mat3x3(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)));
+    let identity = mat3x3(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+    let diffuse = shape_clamp(tube_integrate(p0, p1, u.tube.radius, identity));
     rgb += u.tube.radiance * (in.colour * diffuse + specular_albedo * specular);
     return vec4<f32>(rgb, 1.0);
 }

@@ -78,7 +78,7 @@ fn shade_f64(p: DVec3, n: DVec3, colour: [f32; 3]) -> [f64; 3] {
 
 /// Whether `render`'s adapter gets the f16 table (no `FLOAT32_FILTERABLE`).
 fn table_is_f16() -> bool {
-    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle());
+    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
     let adapter = pollster::block_on(instance.request_adapter(&Default::default())).expect("the adapter render used");
     !adapter.features().contains(wgpu::Features::FLOAT32_FILTERABLE)
 }
