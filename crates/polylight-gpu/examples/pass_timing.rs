@@ -5,7 +5,11 @@
 //! minus the 0-light one) relative to the quads'; then the sphere approximation's closed form
 //! against a 64x64 `SphereTable` texture fetch in a compute kernel (time and error).
 //!
-//! `XDG_RUNTIME_DIR=$(mktemp -d) cargo run --release -p polylight-gpu --example pass_timing`
+//! `XDG_RUNTIME_DIR=$(mktemp -d) cargo run --release -p polylight-gpu --example pass_timing [-- KIND...]`
+//!
+//! With KINDs (`tube`, `capped tube`, `disk`, `ellipse`, `sphere`, `textured quad`, or `none`)
+//! only those are timed beside the quads and the 0-light pass, and the sphere table is skipped:
+//! a quicker A/B of two builds.
 
 use polylight::Horizon;
 use polylight::horizon::{SphereTable, sphere_form_factor};
@@ -120,14 +124,18 @@ fn main() {
             show(whole)
         );
     }
-    per_shape(&gpu, &none, w, h);
-    sphere_table_vs_closed_form(&gpu);
+    let kinds: Vec<String> = std::env::args().skip(1).collect();
+    per_shape(&gpu, &none, w, h, &kinds);
+    if kinds.is_empty() {
+        sphere_table_vs_closed_form(&gpu);
+    }
 }
 
-/// The shading pass under `PER_KIND` lights of each kind, and their cost relative to quads'.
+/// The shading pass under `PER_KIND` lights of each kind (`only` those, if any are named), and
+/// their cost relative to quads'.
 /// The cases are timed interleaved, one pass each per round, keeping each case's fastest over
 /// `ROUNDS` rounds: on a machine shared with other work, load spikes then hit every case alike.
-fn per_shape(gpu: &GpuRenderer, none: &Scene, w: u32, h: u32) {
+fn per_shape(gpu: &GpuRenderer, none: &Scene, w: u32, h: u32, only: &[String]) {
     const ROUNDS: usize = 5;
     let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
     let scene = |kind: &str| {
@@ -138,7 +146,8 @@ fn per_shape(gpu: &GpuRenderer, none: &Scene, w: u32, h: u32) {
         ("quad".into(), scene("quad"), Horizon::Clip),
         ("quad, sphere approx.".into(), scene("quad"), Horizon::SphereApproximation),
     ];
-    for kind in ["tube", "capped tube", "disk", "ellipse", "sphere", "textured quad"] {
+    let all = ["tube", "capped tube", "disk", "ellipse", "sphere", "textured quad"];
+    for kind in all.into_iter().filter(|k| only.is_empty() || only.iter().any(|o| o == k)) {
         cases.push((kind.into(), scene(kind), Horizon::Clip));
     }
     let frames: Vec<_> = cases

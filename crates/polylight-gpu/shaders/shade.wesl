@@ -163,14 +163,14 @@ fn integrate_convex(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3<
     var k = 0u;
     loop {
         let b = setup.local * lights[i].offsets[select(k + 1u, 0u, k + 1u == count)].xyz;
-        clip = convex_clip_edge(clip, setup, m_inv, a, b);
+        clip = convex_clip_edge(clip, setup, m_inv, a, b, false);
         a = b;
         continuing {
             k++;
             break if k >= count;
         }
     }
-    let sums = convex_clip_finish(clip, setup, m_inv);
+    let sums = convex_clip_finish(clip, setup, m_inv, false);
     return polygon_integrals(sums.lit, sums.orientation, sums.diffuse.z, sums.specular);
 }
 

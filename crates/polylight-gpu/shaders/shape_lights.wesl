@@ -1,10 +1,11 @@
-// The scene's shape lights in the shading pass (binding 8): moved to the shading point's local
-// frame and integrated by shapes.wgsl, as polylight_render::shade_point does with
-// Shape::relative_to + Shape::{specular, diffuse}.
+// The scene's shape lights in the shading pass (binding 8), shaded by polylight::shapes'
+// per-kind *_light_integrals, as polylight_render::shade_point does with Shape::relative_to +
+// Shape::{specular, diffuse}.
 
 import package::common::frame;
-import polylight::shapes::{ShapeLight, SHAPE_LIGHT_TWO_SIDED, shape_clamp, tube_integrate};
-import polylight::ellipse::{ellipse_integrate, sphere_diffuse, sphere_integrate};
+import polylight::frame::frame_to_local;
+import polylight::table::ltc_matrix;
+import polylight::shapes::{ShapeLight, ellipse_light_integrals, sphere_light_integrals, tube_light_integrals};
 
 
 @group(0) @binding(8) var<storage, read> shape_lights: array<ShapeLight>;
@@ -28,19 +29,15 @@ fn shade_shape_lights(
     diffuse: vec3<f32>,
     specular_albedo: vec3<f32>,
 ) -> vec3<f32> {
-    let m_inv = mat3x3<f32>(vec3<f32>(m.x, 0.0, m.y), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(m.z, 0.0, m.w));
-    let identity = mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0));
-    let to_local = transpose(mat3x3<f32>(t1, t2, n));
+    let m_inv = ltc_matrix(m);
+    let to_local = frame_to_local(t1, t2, n);
     var radiance = vec3<f32>(0.0);
     if SHADE_TUBE_LIGHTS && frame.tube_end > 0u {
         var i = 0u;
         loop {
             let s = shape_lights[i];
-            let p0 = to_local * (s.a - p);
-            let p1 = p0 + to_local * s.b;
-            let specular = shape_clamp(tube_integrate(p0, p1, s.radius, m_inv));
-            let form_factor = shape_clamp(tube_integrate(p0, p1, s.radius, identity));
-            radiance += s.radiance * (diffuse * form_factor + specular_albedo * specular);
+            let e = tube_light_integrals(s, p, to_local, m_inv);
+            radiance += s.radiance * (diffuse * e.diffuse + specular_albedo * e.specular);
             continuing {
                 i++;
                 break if i >= frame.tube_end;
@@ -51,13 +48,8 @@ fn shade_shape_lights(
         var i = frame.tube_end;
         loop {
             let s = shape_lights[i];
-            let center = to_local * (s.a - p);
-            let u = to_local * s.b;
-            let v = to_local * s.c;
-            let two_sided = (s.flags & SHAPE_LIGHT_TWO_SIDED) != 0u;
-            let specular = shape_clamp(ellipse_integrate(center, u, v, two_sided, m_inv));
-            let form_factor = shape_clamp(ellipse_integrate(center, u, v, two_sided, identity));
-            radiance += s.radiance * (diffuse * form_factor + specular_albedo * specular);
+            let e = ellipse_light_integrals(s, p, to_local, m_inv);
+            radiance += s.radiance * (diffuse * e.diffuse + specular_albedo * e.specular);
             continuing {
                 i++;
                 break if i >= frame.ellipse_end;
@@ -68,10 +60,8 @@ fn shade_shape_lights(
         var i = frame.ellipse_end;
         loop {
             let s = shape_lights[i];
-            let center = to_local * (s.a - p);
-            let specular = shape_clamp(sphere_integrate(center, s.radius, m_inv));
-            let form_factor = shape_clamp(sphere_diffuse(center, s.radius));
-            radiance += s.radiance * (diffuse * form_factor + specular_albedo * specular);
+            let e = sphere_light_integrals(s, p, to_local, m_inv);
+            radiance += s.radiance * (diffuse * e.diffuse + specular_albedo * e.specular);
             continuing {
                 i++;
                 break if i >= frame.shape_lights;

@@ -119,14 +119,14 @@ fn textured_response(i: u32, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n: vec3
     var k = 0u;
     loop {
         let b = setup.local * textured.lights[i].light.offsets[select(k + 1u, 0u, k + 1u == count)].xyz;
-        clip = convex_clip_edge(clip, setup, m_inv, a, b);
+        clip = convex_clip_edge(clip, setup, m_inv, a, b, true);
         a = b;
         continuing {
             k++;
             break if k >= count;
         }
     }
-    let sums = convex_clip_finish(clip, setup, m_inv);
+    let sums = convex_clip_finish(clip, setup, m_inv, true);
     let ok = sums.lit;
     // The lobes' average directions, pointing to the light.
     let d_dir = sums.orientation * sums.diffuse;

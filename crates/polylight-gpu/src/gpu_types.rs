@@ -8,9 +8,8 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{DAffine3, DMat3, DVec3};
 use polylight::brdf::Ggx;
-use polylight::polygon::MAX_VERTICES;
 use polylight_scene::{Camera, Light, Material, ObjectShape, Scene};
-pub use polylight_wgsl::{ShapeLightData, is_convex, shape_light_flags, shape_light_kind};
+pub use polylight_wgsl::{LightData, ShapeLightData, is_convex, shape_light_flags, shape_light_kind};
 
 /// WGSL `Frame`: the pinhole camera of `polylight_render::CameraRays` and the light count.
 #[repr(C)]
@@ -159,45 +158,11 @@ impl MaterialData {
     }
 }
 
-/// WGSL `Light`: a polygon of up to 16 vertices stored as offsets from its centroid.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct LightData {
-    /// Emitted radiance `color * intensity`.
-    pub radiance: [f32; 3],
-    /// Number of vertices (3..=16).
-    pub vertex_count: u32,
-    /// Unit Newell normal (the emitting side of a one-sided light).
-    pub normal: [f32; 3],
-    /// 1 if two-sided.
-    pub two_sided: u32,
-    /// Mean of the vertices.
-    pub centroid: [f32; 3],
-    /// 1 if the polygon is convex ([`is_convex`]): the shader's single-exit clipping path.
-    pub convex: u32,
-    /// The largest `|vertex - centroid|` (f64, rounded up to f32).
-    pub radius: f32,
-    /// Padding.
-    pub pad0: u32,
-    /// Padding.
-    pub pad1: u32,
-    /// Padding.
-    pub pad2: u32,
-    /// `vertex - centroid` (f64 difference rounded to f32), `w = 0`.
-    pub offsets: [[f32; 4]; MAX_VERTICES],
-}
-
-impl LightData {
-    /// From a scene light ([`polylight_wgsl::LightData::from_polygon`]: the same struct).
-    #[must_use]
-    pub fn new(light: &Light) -> Self {
-        bytemuck::cast(polylight_wgsl::LightData::from_polygon(
-            &light.vertices,
-            light.normal(),
-            light.two_sided,
-            light.radiance(),
-        ))
-    }
+/// WGSL `Light` for a scene light: [`polylight_wgsl::LightData::from_polygon`] of its
+/// vertices, normal, sidedness and radiance.
+#[must_use]
+pub fn light_data(light: &Light) -> LightData {
+    LightData::from_polygon(&light.vertices, light.normal(), light.two_sided, light.radiance())
 }
 
 /// WGSL `Frame.horizon` codes: how polygon lights meet the horizon
@@ -330,7 +295,7 @@ impl SceneData {
                     .iter()
                     // Textured quads have their own buffer (light_texture.rs).
                     .filter(|l| l.texture.is_none())
-                    .map(LightData::new)
+                    .map(light_data)
                     .collect();
                 lights.sort_by_key(|l| l.convex == 0);
                 lights

@@ -19,7 +19,7 @@
 //! untextured light loops.
 
 use crate::error::GpuError;
-use crate::gpu_types::{LightData, non_empty};
+use crate::gpu_types::{LightData, light_data, non_empty};
 use bytemuck::{Pod, Zeroable};
 use polylight::texture::{BORDER, MAX_LEVELS, PrefilteredTexture};
 use polylight_scene::{Light, Scene};
@@ -68,7 +68,7 @@ impl TexturedLightData {
         // The border in texels as prefilter.rs computes it, divided in f64.
         let border = |side: usize| (BORDER * side as f64).ceil() / side as f64;
         Self {
-            light: LightData::new(light),
+            light: light_data(light),
             max_side: w.max(h) as f32,
             pad_u: border(w) as f32,
             pad_v: border(h) as f32,

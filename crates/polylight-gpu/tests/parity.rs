@@ -148,15 +148,7 @@ fn gpu_sphere_approximation_matches_the_core() {
 #[test]
 fn gpu_shades_with_the_table_it_is_given() {
     let Some(mut gpu) = common::renderer("gpu_shades_with_the_table_it_is_given") else { return };
-    let shipped = LtcTable::ggx();
-    let size = 32;
-    let cells = (0..size * size)
-        .map(|i| {
-            let c = polylight::table::cell_coords(size, i % size, i / size);
-            shipped.lookup(c.roughness as f32, c.cos_theta as f32)
-        })
-        .collect();
-    let table = LtcTable::new(size, cells, "resampled".into()).unwrap();
+    let table = LtcTable::ggx().resampled(32).unwrap();
     let options = ShadingOptions::default().with_table(table).unwrap();
     let scene = Scene::default_scene();
     let default = gpu.render(&scene, WIDTH, HEIGHT).unwrap();

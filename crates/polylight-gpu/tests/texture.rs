@@ -11,7 +11,7 @@ use glam::{DMat3, DQuat, DVec3};
 use polylight::polygon::{Contour, Sides, clip_to_upper_hemisphere, vector_form_factor};
 use polylight::texture::{LinearImage, PrefilteredTexture, TextureFetch, TexturedQuad, textured_form_factor};
 use polylight::{LtcTable, Polygon, ShadingFrame};
-use polylight_gpu::gpu_types::LightData;
+use polylight_gpu::gpu_types::{LightData, light_data};
 use polylight_gpu::light_texture::TexturedData;
 use polylight_gpu::shaders::SHADE_WGSL;
 use polylight_render::{Light, LightTexture};
@@ -175,7 +175,7 @@ fn run_kernel(gpu: &polylight_gpu::GpuRenderer, cases: &[Case], textures: &[Test
         cases.iter().map(|c| (c.light.clone(), textures[c.texture].0.clone())).collect();
     let data = TexturedData::new(pairs.iter().map(|(l, t)| (l, t)));
     assert_eq!(data.textures.len(), textures.len(), "each distinct texture stored once");
-    let lights: Vec<LightData> = cases.iter().map(|c| LightData::new(&c.light)).collect();
+    let lights: Vec<LightData> = cases.iter().map(|c| light_data(&c.light)).collect();
     let queries: Vec<Query> = cases
         .iter()
         .enumerate()

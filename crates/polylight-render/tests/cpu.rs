@@ -626,15 +626,7 @@ mod kernel {
     /// renderers read the table they are given, and its image is not the shipped table's.
     #[test]
     fn another_table_matches_the_scalar_renderer_and_changes_the_image() {
-        let shipped = LtcTable::ggx();
-        let size = 32;
-        let cells = (0..size * size)
-            .map(|i| {
-                let c = polylight::table::cell_coords(size, i % size, i / size);
-                shipped.lookup(c.roughness as f32, c.cos_theta as f32)
-            })
-            .collect();
-        let table = LtcTable::new(size, cells, "resampled".into()).unwrap();
+        let table = LtcTable::ggx().resampled(32).unwrap();
         let options = polylight::ShadingOptions::default().with_table(table).unwrap();
         let scene = Scene::default_scene();
         kernel_matches_the_f64_renderer(&scene, &options);

@@ -31,3 +31,8 @@ fn shading_frame(n: vec3<f32>, v: vec3<f32>) -> ShadingFrame {
     }
     return ShadingFrame(t1, cross(n, t1), cos_v, l);
 }
+
+// World to local: the matrix whose rows are t1, t2 and n (local = frame_to_local(..) * world).
+fn frame_to_local(t1: vec3<f32>, t2: vec3<f32>, n: vec3<f32>) -> mat3x3<f32> {
+    return transpose(mat3x3<f32>(t1, t2, n));
+}

@@ -182,9 +182,11 @@ fn light_setup(two_sided: bool, centroid: vec3<f32>, normal: vec3<f32>, first_of
 // The convex clipper over a light's edges, shared by every convex path (polygon lights and
 // textured quads) and by convex_integrals below: start with convex_clip_start, feed each edge
 // a -> b (consecutive vertices, times the set-up's `local`, so offsets from its `base`) to
-// convex_clip_edge, then close both stages with convex_clip_finish. The diffuse contour is
-// summed as a vector form factor too: its z is the form factor, its direction what a textured
-// quad's fetch needs (unused, the driver's compiler drops x and y).
+// convex_clip_edge, then close both stages with convex_clip_finish. With `vector` true the
+// diffuse contour is summed as a vector form factor (its z the form factor, its direction what
+// a textured quad's fetch needs); with `vector` false (a literal at the call) only its z, x and
+// y staying the constant 0, so that no vec3 is carried through the loop (on llvmpipe that
+// carry is what made the polygon path slower than its scalar sum).
 struct ConvexClip {
     diffuse: vec3<f32>,
     // Sutherland-Hodgman's point count of the horizon-clipped contour (the 3-point rule).
@@ -201,8 +203,14 @@ fn convex_clip_start() -> ConvexClip {
     return ConvexClip(vec3<f32>(0.0), 0u, vec3<f32>(0.0), vec3<f32>(0.0), false, false, Stage2(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, false));
 }
 
+// The diffuse sum plus the piece d where `on`: the whole vector, or its z alone (x, y = 0).
+fn convex_diffuse_add(sum: vec3<f32>, on: bool, d: vec3<f32>, vector: bool) -> vec3<f32> {
+    let z = sum.z + select(0.0, d.z, on);
+    return select(vec3<f32>(0.0, 0.0, z), sum + select(vec3<f32>(0.0), d, on), vector);
+}
+
 // Edge a -> b: cut to the horizon (diffuse piece, exit and entry), then stage 2.
-fn convex_clip_edge(c: ConvexClip, setup: LightSetup, m_inv: vec4<f32>, a: vec3<f32>, b: vec3<f32>) -> ConvexClip {
+fn convex_clip_edge(c: ConvexClip, setup: LightSetup, m_inv: vec4<f32>, a: vec3<f32>, b: vec3<f32>, vector: bool) -> ConvexClip {
     var out = c;
     let base = setup.base;
     let a_in = base.z + a.z >= 0.0;
@@ -212,7 +220,7 @@ fn convex_clip_edge(c: ConvexClip, setup: LightSetup, m_inv: vec4<f32>, a: vec3<
     let r1 = select(x, b, b_in);
     let on = a_in || b_in;
     out.points += u32(a_in) + u32(a_in != b_in);
-    out.diffuse += select(vec3<f32>(0.0), edge_vector_fast_from(base + r0, r1 - r0), on);
+    out.diffuse = convex_diffuse_add(out.diffuse, on, edge_vector_fast_from(base + r0, r1 - r0), vector);
     out.x1 = select(out.x1, x, a_in && !b_in);
     out.found_x1 = out.found_x1 || (a_in && !b_in);
     out.y1 = select(out.y1, x, b_in && !a_in);
@@ -236,11 +244,11 @@ struct ConvexSums {
 // the origin, a light lit from its front is counter-clockwise: orientation -1. Fewer than 3 horizon
 // points: no area, not lit (transformed_form_factor); lights entirely below the horizon have
 // none.
-fn convex_clip_finish(c: ConvexClip, setup: LightSetup, m_inv: vec4<f32>) -> ConvexSums {
+fn convex_clip_finish(c: ConvexClip, setup: LightSetup, m_inv: vec4<f32>, vector: bool) -> ConvexSums {
     let base = setup.base;
     let specular_base = setup.specular_base;
     let closes = c.found_x1 && c.found_y1;
-    let diffuse = c.diffuse + select(vec3<f32>(0.0), edge_vector_fast_from(base + c.x1, c.y1 - c.x1), closes);
+    let diffuse = convex_diffuse_add(c.diffuse, closes, edge_vector_fast_from(base + c.x1, c.y1 - c.x1), vector);
     let stage2 = stage2_piece(c.stage2, closes, specular_base, m_inv, c.x1, c.y1);
     let x2 = stage2.exit;
     let y2 = stage2.entry;
@@ -265,13 +273,13 @@ fn convex_integrals(light: Light, p: vec3<f32>, t1: vec3<f32>, t2: vec3<f32>, n:
     var k = 0u;
     loop {
         let b = setup.local * light.offsets[select(k + 1u, 0u, k + 1u == count)].xyz;
-        clip = convex_clip_edge(clip, setup, m_inv, a, b);
+        clip = convex_clip_edge(clip, setup, m_inv, a, b, false);
         a = b;
         continuing {
             k++;
             break if k >= count;
         }
     }
-    let sums = convex_clip_finish(clip, setup, m_inv);
+    let sums = convex_clip_finish(clip, setup, m_inv, false);
     return polygon_integrals(sums.lit, sums.orientation, sums.diffuse.z, sums.specular);
 }

@@ -58,6 +58,41 @@ fn shape_clamp(value: f32) -> f32 {
     return select(clamp(value, 0.0, 1.0), 0.0, shape_is_nan(value));
 }
 
+// One shape light's diffuse form factor (M = I) and LTC specular integral (the table's
+// M^-1), each clamped by shape_clamp: polylight::shade_shape's two integrals in f32.
+struct ShapeIntegrals {
+    diffuse: f32,
+    specular: f32,
+}
+
+const SHAPE_IDENTITY: mat3x3<f32> = mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0));
+
+// The per-kind entries a shader calls for a ShapeLight s in world space, seen from the world
+// point p: to_local = frame::frame_to_local(t1, t2, n), m_inv = table::ltc_matrix(entry.m_inv).
+// Radiance: s.radiance (diffuse_color diffuse + specular_albedo specular). One function per kind
+// so that a loop over one kind's range holds no branch on the kind.
+fn tube_light_integrals(s: ShapeLight, p: vec3<f32>, to_local: mat3x3<f32>, m_inv: mat3x3<f32>) -> ShapeIntegrals {
+    let p0 = to_local * (s.a - p);
+    let p1 = p0 + to_local * s.b;
+    let specular = shape_clamp(tube_integrate(p0, p1, s.radius, m_inv));
+    return ShapeIntegrals(shape_clamp(tube_integrate(p0, p1, s.radius, SHAPE_IDENTITY)), specular);
+}
+
+fn ellipse_light_integrals(s: ShapeLight, p: vec3<f32>, to_local: mat3x3<f32>, m_inv: mat3x3<f32>) -> ShapeIntegrals {
+    let center = to_local * (s.a - p);
+    let u = to_local * s.b;
+    let v = to_local * s.c;
+    let two_sided = (s.flags & SHAPE_LIGHT_TWO_SIDED) != 0u;
+    let specular = shape_clamp(ellipse_integrate(center, u, v, two_sided, m_inv));
+    return ShapeIntegrals(shape_clamp(ellipse_integrate(center, u, v, two_sided, SHAPE_IDENTITY)), specular);
+}
+
+fn sphere_light_integrals(s: ShapeLight, p: vec3<f32>, to_local: mat3x3<f32>, m_inv: mat3x3<f32>) -> ShapeIntegrals {
+    let center = to_local * (s.a - p);
+    let specular = shape_clamp(sphere_integrate(center, s.radius, m_inv));
+    return ShapeIntegrals(shape_clamp(sphere_diffuse(center, s.radius)), specular);
+}
+
 // polylight::shape::Shape::integrate: ∫ D over the light for the LTC with inverse matrix m_inv
 // (the identity: the diffuse form factor), clamped. Tube: a = p0, b = p1; ellipse: a = centre,
 // b = axis_u, c = axis_v; sphere: a = centre. The shading pass calls the same functions in one

@@ -28,3 +28,8 @@ fn ltc_lookup(ltc_table: texture_2d_array<f32>, ltc_sampler: sampler, roughness:
 fn apply_m_inv(m: vec4<f32>, p: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(m.x * p.x + m.z * p.z, p.y, m.y * p.x + m.w * p.z);
 }
+
+// The same M^-1 as a matrix, for the shape lights' integrals (columns (x, 0, y), (0, 1, 0), (z, 0, w)).
+fn ltc_matrix(m: vec4<f32>) -> mat3x3<f32> {
+    return mat3x3<f32>(vec3<f32>(m.x, 0.0, m.y), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(m.z, 0.0, m.w));
+}

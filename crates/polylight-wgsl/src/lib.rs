@@ -37,16 +37,16 @@
 //! 2. **Imports** at the top of the shader:
 //!
 //!    ```wgsl
-//!    import polylight::table::ltc_lookup;
-//!    import polylight::frame::shading_frame;
+//!    import polylight::table::{ltc_lookup, ltc_matrix};
+//!    import polylight::frame::{frame_to_local, shading_frame};
 //!    import polylight::polygon::{Light, convex_integrals};
-//!    import polylight::shapes::{ShapeLight, shape_clamp, tube_integrate};
+//!    import polylight::shapes::{ShapeLight, tube_light_integrals};
 //!    ```
 //!
 //! 3. **The calls**, in the local shading frame `(t1, t2, n)` of [`polylight`'s conventions]
 //!    (`shading_frame`): look the table up once per pixel, then integrate each light: a
-//!    polygon's diffuse form factor and LTC specular in one call, a shape under `M^-1`
-//!    (specular) and the identity (diffuse). Radiance is
+//!    polygon's diffuse form factor and LTC specular in one call, a shape's in another
+//!    (`tube_`, `ellipse_` and `sphere_light_integrals`). Radiance is
 //!    `L_e (diffuse_color E + (f0 norm + (1 - f0) fresnel) S)`:
 //!
 //!    ```wgsl
@@ -55,18 +55,12 @@
 //!    let albedo = f0 * entry.norm + (1.0 - f0) * entry.fresnel;
 //!    let quad = convex_integrals(quads[0], p, f.t1, f.t2, n, entry.m_inv);
 //!    var rgb = quads[0].radiance * (diffuse_color * quad.diffuse + albedo * quad.specular.z);
-//!    let q = entry.m_inv;
-//!    let m_inv = mat3x3<f32>(vec3(q.x, 0.0, q.y), vec3(0.0, 1.0, 0.0), vec3(q.z, 0.0, q.w));
-//!    let to_local = transpose(mat3x3<f32>(f.t1, f.t2, n));
-//!    let p0 = to_local * (tubes[0].a - p);
-//!    let p1 = p0 + to_local * tubes[0].b;
-//!    let specular = shape_clamp(tube_integrate(p0, p1, tubes[0].radius, m_inv));
-//!    let identity = mat3x3<f32>(vec3(1.0, 0.0, 0.0), vec3(0.0, 1.0, 0.0), vec3(0.0, 0.0, 1.0));
-//!    let diffuse = shape_clamp(tube_integrate(p0, p1, tubes[0].radius, identity));
+//!    let to_local = frame_to_local(f.t1, f.t2, n);
+//!    let tube = tube_light_integrals(tubes[0], p, to_local, ltc_matrix(entry.m_inv));
+//!    rgb += tubes[0].radiance * (diffuse_color * tube.diffuse + albedo * tube.specular);
 //!    ```
 //!
-//!    Non-convex
-//!    polygons take the renderer's general clipper, not yet a module (`polylight-gpu`'s
+//!    Non-convex polygons take the renderer's general clipper, not yet a module (`polylight-gpu`'s
 //!    `integrate_light`); `sphere_approximation_integrals` shades any polygon by the clipless
 //!    horizon.
 //!

@@ -8,9 +8,9 @@
 //! mangling.
 
 /// `table`: `LtcEntry`, `ltc_lookup` (polylight::LtcTable::lookup's uv mapping on the caller's
-/// texture and sampler) and `apply_m_inv`.
+/// texture and sampler), `apply_m_inv` and `ltc_matrix` (M^-1 as a `mat3x3`).
 pub const TABLE: &str = include_str!("../shaders/table.wesl");
-/// `frame`: the local shading frame (`shading_frame`, `any_orthonormal`).
+/// `frame`: the local shading frame (`shading_frame`, `any_orthonormal`, `frame_to_local`).
 pub const FRAME: &str = include_str!("../shaders/frame.wesl");
 /// `polygon`: the `Light` storage format, `light_setup` (the one set-up of a polygon light at
 /// a shading point), horizon crossings, the edge integrals (`edge_vector_fast_from`,
@@ -28,8 +28,9 @@ pub const LINE: &str = include_str!("../shaders/line.wesl");
 /// `ellipse`: ellipse, disk and sphere lights (`ellipse_integrate`, `disk_integrate`,
 /// `sphere_integrate`, `sphere_diffuse`).
 pub const ELLIPSE: &str = include_str!("../shaders/ellipse.wesl");
-/// `shapes`: the `ShapeLight` storage format, tubes (`tube_integrate`), `shape_clamp` and the
-/// `shape_integrate` dispatch.
+/// `shapes`: the `ShapeLight` storage format, the per-kind entries `tube_light_integrals`,
+/// `ellipse_light_integrals` and `sphere_light_integrals` (world space in, diffuse and specular
+/// out), tubes (`tube_integrate`), `shape_clamp` and the `shape_integrate` dispatch.
 pub const SHAPES: &str = include_str!("../shaders/shapes.wesl");
 /// `float`: `not_finite`, Inf or NaN by the exponent bits.
 pub const FLOAT: &str = include_str!("../shaders/float.wesl");

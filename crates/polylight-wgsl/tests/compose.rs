@@ -7,9 +7,10 @@ use std::mem::{offset_of, size_of};
 
 /// A user's shader: its own bindings, the imports, one call of each light kind's entry point.
 const USER_SHADER: &str = r"
-import polylight::table::ltc_lookup;
+import polylight::table::{ltc_lookup, ltc_matrix};
 import polylight::polygon::{Light, convex_integrals};
-import polylight::shapes::{ShapeLight, shape_clamp, tube_integrate};
+import polylight::frame::frame_to_local;
+import polylight::shapes::{ShapeLight, ellipse_light_integrals, sphere_light_integrals, tube_light_integrals};
 import polylight::per_light::{light_specular, per_light_lobe};
 
 @group(0) @binding(0) var ltc_table: texture_2d_array<f32>;
@@ -27,12 +28,12 @@ fn fs_main(@location(0) p: vec3<f32>) -> @location(0) vec4<f32> {
     let quad = convex_integrals(quads[0], p, t1, t2, n, entry.m_inv);
     let albedo = vec3<f32>(entry.norm);
     var rgb = quad.diffuse + light_specular(lobe, quad.specular, vec3<f32>(0.04), albedo);
-    let q = entry.m_inv;
-    let m_inv = mat3x3<f32>(vec3<f32>(q.x, 0.0, q.y), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(q.z, 0.0, q.w));
-    let to_local = transpose(mat3x3<f32>(t1, t2, n));
-    let p0 = to_local * (tubes[0].a - p);
-    let p1 = p0 + to_local * tubes[0].b;
-    rgb += vec3<f32>(shape_clamp(tube_integrate(p0, p1, tubes[0].radius, m_inv)));
+    let m_inv = ltc_matrix(entry.m_inv);
+    let to_local = frame_to_local(t1, t2, n);
+    let tube = tube_light_integrals(tubes[0], p, to_local, m_inv);
+    let disk = ellipse_light_integrals(tubes[1], p, to_local, m_inv);
+    let sphere = sphere_light_integrals(tubes[2], p, to_local, m_inv);
+    rgb += vec3<f32>(tube.diffuse + tube.specular + disk.specular + sphere.specular);
     return vec4<f32>(rgb, 1.0);
 }
 ";

@@ -179,6 +179,23 @@ impl LtcTable {
         TableEntry::from_channels(out)
     }
 
+    /// The table resampled at the cells of a `size x size` table ([`cell_coords`]) by
+    /// [`Self::lookup`]: the same lobes between the cells at another resolution, the same BRDF.
+    /// Fails on a size out of range.
+    pub fn resampled(&self, size: usize) -> Result<Self, TableError> {
+        if !SIZE_RANGE.contains(&size) {
+            return Err(TableError::Size(size as u64));
+        }
+        let cells = (0..size * size)
+            .map(|i| {
+                let c = cell_coords(size, i % size, i / size);
+                self.lookup(c.roughness as f32, c.cos_theta as f32)
+            })
+            .collect();
+        let provenance = format!("{} resampled at {size}x{size}", self.provenance);
+        Ok(Self::new(size, cells, provenance)?.with_brdf(self.brdf))
+    }
+
     fn texel_span(&self, x: f32) -> (usize, usize, f32) {
         let last = self.size - 1;
         let fl = x.floor();

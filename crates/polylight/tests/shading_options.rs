@@ -2,22 +2,8 @@
 //! specular; any table can replace it; a per-light mode with another BRDF's table is refused.
 
 use polylight::brdf::{BrdfKind, TableBrdf};
-use polylight::table::cell_coords;
 use polylight::{Horizon, LtcTable, ShadingOptions, ShadingOptionsError, SpecularMode};
 use std::sync::Arc;
-
-/// The shipped table resampled at the cells of a `size x size` table (another table with the
-/// same lobes between its cells).
-fn resampled(size: usize) -> LtcTable {
-    let shipped = LtcTable::ggx();
-    let cells = (0..size * size)
-        .map(|i| {
-            let c = cell_coords(size, i % size, i / size);
-            shipped.lookup(c.roughness as f32, c.cos_theta as f32)
-        })
-        .collect();
-    LtcTable::new(size, cells, "resampled".into()).unwrap()
-}
 
 #[test]
 fn the_default_is_the_shipped_table_clipped_with_the_tables_specular() {
@@ -32,7 +18,7 @@ fn the_default_is_the_shipped_table_clipped_with_the_tables_specular() {
 
 #[test]
 fn any_table_replaces_the_shipped_one() {
-    let table = resampled(32);
+    let table = LtcTable::ggx().resampled(32).unwrap();
     let options = ShadingOptions::default().with_table(table.clone()).unwrap();
     assert_eq!(options.table(), &table);
     assert_eq!(options.table().size(), 32);

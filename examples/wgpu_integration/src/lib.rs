@@ -1,10 +1,9 @@
-//! A plain wgpu program that shades its own mesh (a floor and a box) with polylight's WGSL
-//! modules, a quad light and a tube light, headless into an `Rgba32Float` image. `build.rs`
-//! composes `shader.wesl` with the modules; `tests/pixels.rs` checks the pixels against
-//! polylight's f64 shading. The scene is below, in world space with y up.
+//! A plain wgpu program that shades its own mesh (a floor and a box) with polylight's WGSL modules, a
+//! quad light and a tube light, headless into an `Rgba32Float` image. `build.rs` composes `shader.wesl`
+//! with the modules; `tests/pixels.rs` checks the pixels against polylight's f64 shading (y is up).
 
 use anyhow::Context;
-use glam::{DMat4, DVec3, DVec4, Vec3Swizzles};
+use glam::{DMat4, DVec3, Vec3Swizzles, dcamera::rh};
 use pollster::block_on;
 use polylight::{LtcTable, Tube, shape::Shape};
 use polylight_wgsl::{LightData, ShapeLightData, table};
@@ -34,16 +33,11 @@ pub fn tube_light() -> (Shape, DVec3) {
     (Shape::Tube(tube), DVec3::new(2.0, 4.0, 10.0))
 }
 
-/// World to clip space: look-at, then perspective to wgpu's depth range 0..1 (near 0.1, far 50).
+/// World to clip space: look-at, then perspective to wgpu's NDC (z in 0..1, y up; near 0.1, far 50).
 pub fn view_proj(width: u32, height: u32) -> DMat4 {
-    let ((eye, target, fov_y), (near, far)) = (CAMERA, (0.1, 50.0));
-    let f = (target - eye).normalize();
-    let s = f.cross(DVec3::Y).normalize();
-    let u = s.cross(f);
-    let view = DMat4::from_rows(s.extend(-s.dot(eye)), u.extend(-u.dot(eye)), (-f).extend(f.dot(eye)), DVec4::W);
-    let (h, r) = (1.0 / (fov_y / 2.0).tan(), far / (near - far));
-    let w = h * f64::from(height) / f64::from(width);
-    DMat4::from_rows(DVec4::X * w, DVec4::Y * h, DVec4::new(0.0, 0.0, r, r * near), DVec4::NEG_Z) * view
+    let (eye, target, fov_y) = CAMERA;
+    let aspect = f64::from(width) / f64::from(height);
+    rh::proj::directx::perspective(fov_y, aspect, 0.1, 50.0) * rh::view::look_at_mat4(eye, target, DVec3::Y)
 }
 
 /// The shader's `Uniforms`: camera, material and the two lights in polylight-wgsl's layouts.
@@ -58,48 +52,36 @@ struct Uniforms {
     tube: ShapeLightData,
 }
 
-/// The floor and the box's five visible faces, two triangles each: position, normal, colour.
-fn mesh() -> Vec<[f32; 9]> {
+/// The floor and the box's five upper faces, two triangles each: position, normal, colour.
+fn mesh() -> Vec<[[f32; 3]; 3]> {
     let (center, half) = ((BOX[0] + BOX[1]) / 2.0, (BOX[1] - BOX[0]) / 2.0);
-    let mut faces = vec![(DVec3::ZERO, DVec3::X * FLOOR, DVec3::Z * FLOOR, DVec3::Y, COLOURS[0])];
-    for n in [DVec3::X, -DVec3::X, DVec3::Y, DVec3::Z, -DVec3::Z] {
-        faces.push((center + n * half, n.yzx() * half, n.zxy() * half, n, COLOURS[1]));
-    }
+    let floor = (DVec3::ZERO, DVec3::splat(FLOOR), DVec3::Y, COLOURS[0]);
+    let sides = [DVec3::X, -DVec3::X, DVec3::Y, DVec3::Z, -DVec3::Z].map(|n| (center + n * half, half, n, COLOURS[1]));
     let mut vertices = Vec::new();
-    for (c, u, v, n, colour) in faces {
+    for (c, extent, n, colour) in std::iter::once(floor).chain(sides) {
+        // Counter-clockwise seen from outside (u x v = n), the front faces of wgpu's default.
+        let (u, v) = (n.zxy() * extent, n.cross(n.zxy()) * extent);
         for p in [c - u - v, c + u - v, c + u + v, c - u - v, c + u + v, c - u + v] {
-            let (p, n) = (p.as_vec3(), n.as_vec3());
-            vertices.push([p.x, p.y, p.z, n.x, n.y, n.z, colour[0], colour[1], colour[2]]);
+            vertices.push([p.as_vec3().to_array(), n.as_vec3().to_array(), colour]);
         }
     }
     vertices
 }
 
-/// Renders the scene at `width` x `height` on the first wgpu adapter: linear RGBA rows from
-/// the top left, alpha 0 where nothing was hit. No adapter (of `WGPU_BACKEND`'s backends,
-/// default all): an error whose source is [`wgpu::RequestAdapterError`].
+/// The scene at `width` x `height` on the first wgpu adapter: linear RGBA rows from the top left, alpha
+/// 0 where nothing was hit. No adapter (`WGPU_BACKEND` picks): an error from [`wgpu::RequestAdapterError`].
 pub fn render(width: u32, height: u32) -> anyhow::Result<Vec<[f32; 4]>> {
     let instance = Instance::new(InstanceDescriptor::new_without_display_handle_from_env()); // WGPU_BACKEND etc.
     let adapter = block_on(instance.request_adapter(&Default::default())).context(
         "no GPU adapter: wgpu found none (on Linux without a GPU, install Mesa's lavapipe, mesa-vulkan-drivers)",
     )?;
-    let usages = adapter.get_texture_format_features(TextureFormat::Rgba32Float).allowed_usages;
-    let info = adapter.get_info();
-    let renderable = usages.contains(TextureUsages::RENDER_ATTACHMENT);
-    anyhow::ensure!(renderable, "GPU adapter {} ({:?}) cannot render to Rgba32Float", info.name, info.backend);
     let required_features = adapter.features() & Features::FLOAT32_FILTERABLE;
     let descriptor = DeviceDescriptor { required_features, ..Default::default() };
     let (device, queue) = block_on(adapter.request_device(&descriptor)).context("opening the GPU device")?;
-    // polylight-wgsl: the table texture (f32 where the device can filter it, else f16), its
-    // sampler and their layout entries, beside the example's own uniforms.
+    // polylight-wgsl: the table texture (f32 where the device can filter it, else f16) and its
+    // sampler, beside the example's own uniforms (table::layout_entries for an explicit layout).
     let format = table::TableFormat::for_features(device.features());
     let (table_view, sampler) = table::create_table_texture(&device, &queue, LtcTable::ggx(), format);
-    let [texture_entry, sampler_entry] = table::layout_entries(0, 1, ShaderStages::FRAGMENT);
-    let ty = BindingType::Buffer { ty: BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None };
-    let uniforms_entry =
-        BindGroupLayoutEntry { binding: 2, visibility: ShaderStages::VERTEX_FRAGMENT, ty, count: None };
-    let entries = [texture_entry, sampler_entry, uniforms_entry];
-    let layout = device.create_bind_group_layout(&BindGroupLayoutDescriptor { label: None, entries: &entries });
     let ((quad, normal, quad_radiance), (tube, tube_radiance)) = (quad_light(), tube_light());
     let uniforms = Uniforms {
         view_proj: view_proj(width, height).as_mat4().to_cols_array_2d(),
@@ -114,64 +96,53 @@ pub fn render(width: u32, height: u32) -> anyhow::Result<Vec<[f32; 4]>> {
     let uniform_buffer = buffer(bytemuck::bytes_of(&uniforms), BufferUsages::UNIFORM);
     let vertices = mesh();
     let vertex_buffer = buffer(bytemuck::cast_slice(&vertices), BufferUsages::VERTEX);
-    let bind_group = device.create_bind_group(&BindGroupDescriptor {
-        label: None,
-        layout: &layout,
-        entries: &[
-            BindGroupEntry { binding: 0, resource: BindingResource::TextureView(&table_view) },
-            BindGroupEntry { binding: 1, resource: BindingResource::Sampler(&sampler) },
-            BindGroupEntry { binding: 2, resource: uniform_buffer.as_entire_binding() },
-        ],
-    });
     // The shader that build.rs composed.
     let source = ShaderSource::Wgsl(include_str!(concat!(env!("OUT_DIR"), "/shader.wgsl")).into());
     let module = device.create_shader_module(ShaderModuleDescriptor { label: Some("shader.wgsl"), source });
-    let pipeline_layout =
-        PipelineLayoutDescriptor { label: None, bind_group_layouts: &[Some(&layout)], immediate_size: 0 };
-    let (color_format, depth_format) = (TextureFormat::Rgba32Float, TextureFormat::Depth32Float);
     let attributes = vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3];
     let vertex_layout =
         VertexBufferLayout { array_stride: 36, step_mode: VertexStepMode::Vertex, attributes: &attributes };
     let pipeline = device.create_render_pipeline(&RenderPipelineDescriptor {
         label: None,
-        layout: Some(&device.create_pipeline_layout(&pipeline_layout)),
+        layout: None, // derived from the shader
         vertex: VertexState {
             module: &module,
             entry_point: Some("vs_main"),
             compilation_options: Default::default(),
             buffers: &[Some(vertex_layout)],
         },
-        primitive: Default::default(),
-        depth_stencil: Some(DepthStencilState {
-            format: depth_format,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(CompareFunction::Less),
-            stencil: Default::default(),
-            bias: Default::default(),
-        }),
+        // No depth buffer: back faces culled, the box is convex and drawn after the floor.
+        primitive: PrimitiveState { cull_mode: Some(Face::Back), ..Default::default() },
+        depth_stencil: None,
         multisample: Default::default(),
         fragment: Some(FragmentState {
             module: &module,
             entry_point: Some("fs_main"),
             compilation_options: Default::default(),
-            targets: &[Some(color_format.into())],
+            targets: &[Some(TextureFormat::Rgba32Float.into())],
         }),
         multiview_mask: None,
         cache: None,
     });
-    let color_descriptor = TextureDescriptor {
+    let bind_group = device.create_bind_group(&BindGroupDescriptor {
+        label: None,
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &[
+            BindGroupEntry { binding: 0, resource: BindingResource::TextureView(&table_view) },
+            BindGroupEntry { binding: 1, resource: BindingResource::Sampler(&sampler) },
+            BindGroupEntry { binding: 2, resource: uniform_buffer.as_entire_binding() },
+        ],
+    });
+    let color = device.create_texture(&TextureDescriptor {
         label: None,
         size: Extent3d { width, height, depth_or_array_layers: 1 },
         mip_level_count: 1,
         sample_count: 1,
         dimension: TextureDimension::D2,
-        format: color_format,
+        format: TextureFormat::Rgba32Float,
         usage: TextureUsages::RENDER_ATTACHMENT | TextureUsages::COPY_SRC,
         view_formats: &[],
-    };
-    let color = device.create_texture(&color_descriptor);
-    let usage = TextureUsages::RENDER_ATTACHMENT;
-    let depth = device.create_texture(&TextureDescriptor { format: depth_format, usage, ..color_descriptor });
+    });
     let mut encoder = device.create_command_encoder(&Default::default());
     let mut pass = encoder.begin_render_pass(&RenderPassDescriptor {
         color_attachments: &[Some(RenderPassColorAttachment {
@@ -180,11 +151,6 @@ pub fn render(width: u32, height: u32) -> anyhow::Result<Vec<[f32; 4]>> {
             resolve_target: None,
             ops: Operations { load: LoadOp::Clear(Color::TRANSPARENT), store: StoreOp::Store },
         })],
-        depth_stencil_attachment: Some(RenderPassDepthStencilAttachment {
-            view: &depth.create_view(&Default::default()),
-            depth_ops: Some(Operations { load: LoadOp::Clear(1.0), store: StoreOp::Discard }),
-            stencil_ops: None,
-        }),
         ..Default::default()
     });
     pass.set_pipeline(&pipeline);
@@ -194,15 +160,11 @@ pub fn render(width: u32, height: u32) -> anyhow::Result<Vec<[f32; 4]>> {
     drop(pass);
     // Read back: rows padded to wgpu's 256-byte copy alignment.
     let row = (width * 16).next_multiple_of(COPY_BYTES_PER_ROW_ALIGNMENT);
-    let usage = BufferUsages::COPY_DST | BufferUsages::MAP_READ;
-    let (size, layout) =
-        ((row * height).into(), TexelCopyBufferLayout { bytes_per_row: Some(row), ..Default::default() });
+    let (size, usage) = (u64::from(row * height), BufferUsages::COPY_DST | BufferUsages::MAP_READ);
     let readback = device.create_buffer(&BufferDescriptor { label: None, size, usage, mapped_at_creation: false });
-    encoder.copy_texture_to_buffer(
-        color.as_image_copy(),
-        TexelCopyBufferInfo { buffer: &readback, layout },
-        color.size(),
-    );
+    let layout = TexelCopyBufferLayout { bytes_per_row: Some(row), ..Default::default() };
+    let target = TexelCopyBufferInfo { buffer: &readback, layout };
+    encoder.copy_texture_to_buffer(color.as_image_copy(), target, color.size());
     queue.submit([encoder.finish()]);
     readback.slice(..).map_async(MapMode::Read, |_| {});
     device.poll(PollType::wait_indefinitely())?;

@@ -1,5 +1,4 @@
-//! `wgpu-integration --out FILE.png [--width W --height H]`: renders the example scene with
-//! wgpu and writes it tonemapped (`x / (1 + x)`, gamma 2.2) as a PNG.
+//! `wgpu-integration --out FILE.png [--width W --height H]`: the scene, tonemapped `x / (1 + x)`, gamma 2.2.
 
 use clap::Parser;
 

@@ -1,8 +1,8 @@
 // The example's shader: its own mesh, camera and lights; polylight's modules do the shading.
-import polylight::table::ltc_lookup;
-import polylight::frame::shading_frame;
+import polylight::table::{ltc_lookup, ltc_matrix};
+import polylight::frame::{frame_to_local, shading_frame};
 import polylight::polygon::{Light, convex_integrals};
-import polylight::shapes::{ShapeLight, shape_clamp, tube_integrate};
+import polylight::shapes::{ShapeLight, tube_light_integrals};
 
 // Host twin: `Uniforms` in lib.rs.
 struct Uniforms { view_proj: mat4x4<f32>, eye: vec3<f32>, roughness: f32, f0: vec4<f32>, quad: Light, tube: ShapeLight }
@@ -32,15 +32,8 @@ fn fs_main(in: Varyings) -> @location(0) vec4<f32> {
     // The quad, clipped to the horizon: its diffuse form factor and LTC specular (the z).
     let quad = convex_integrals(u.quad, p, f.t1, f.t2, n, entry.m_inv);
     var rgb = u.quad.radiance * (in.colour * quad.diffuse + specular_albedo * quad.specular.z);
-    // The tube in local coordinates, integrated under M^-1 (specular) and the identity (diffuse).
-    let q = entry.m_inv;
-    let m_inv = mat3x3<f32>(vec3(q.x, 0.0, q.y), vec3(0.0, 1.0, 0.0), vec3(q.z, 0.0, q.w));
-    let to_local = transpose(mat3x3<f32>(f.t1, f.t2, n));
-    let p0 = to_local * (u.tube.a - p);
-    let p1 = p0 + to_local * u.tube.b;
-    let specular = shape_clamp(tube_integrate(p0, p1, u.tube.radius, m_inv));
-    let identity = mat3x3(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0);
-    let diffuse = shape_clamp(tube_integrate(p0, p1, u.tube.radius, identity));
-    rgb += u.tube.radiance * (in.colour * diffuse + specular_albedo * specular);
+    // The tube: its diffuse form factor and LTC specular.
+    let tube = tube_light_integrals(u.tube, p, frame_to_local(f.t1, f.t2, n), ltc_matrix(entry.m_inv));
+    rgb += u.tube.radiance * (in.colour * tube.diffuse + specular_albedo * tube.specular);
     return vec4<f32>(rgb, 1.0);
 }
