@@ -13,13 +13,19 @@ use query::Query;
 use rayon::prelude::*;
 use serde::Serialize;
 use serde_json::Value;
-use std::io::{self, BufRead, BufWriter, Write};
+use std::io::{self, BufRead, Write};
 use std::panic::{self, AssertUnwindSafe};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Lines read, then answered in parallel, per chunk.
+/// At most this many lines are answered in parallel as one batch; a batch holds only the lines
+/// already read when the previous one was answered, so a client that writes one query and waits
+/// gets its answer at once.
 const CHUNK_LINES: usize = 8192;
+
+/// The longest query line, in bytes (newline excluded); a longer line is answered with an error
+/// and read to its end without being stored.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
 
 const FORMAT_HELP: &str = "\
 Input: JSON Lines on stdin, one query object per line; blank (all-whitespace) lines are skipped
@@ -68,7 +74,8 @@ it cannot be recovered); the other lines are still answered and the exit status 
 #[derive(clap::Args)]
 #[command(after_help = FORMAT_HELP)]
 pub struct EvalArgs {
-    /// Also compute Monte Carlo ground truth (polylight-reference) for every query.
+    /// Also compute Monte Carlo ground truth (polylight-reference) for every query: the GGX
+    /// lobe's, so refused with a table fitted to another BRDF.
     #[arg(long)]
     reference: bool,
     /// Samples per technique for --reference (at least 2, so a standard error exists).
@@ -135,39 +142,100 @@ pub fn run(args: &EvalArgs) -> Result<ExitCode> {
         shading = shading.with_table(table).with_context(|| format!("--table {}", path.display()))?;
     }
     let shading = shading.with_specular(args.mode()).context("--fresnel/--lobe per-light with --table")?;
+    // The reference integrates the GGX lobe: with another BRDF's table it would answer a
+    // different question than the LTC columns.
+    let brdf = shading.table().brdf();
+    if args.reference && brdf.kind() != Some(polylight::brdf::BrdfKind::Ggx) {
+        anyhow::bail!(
+            "--reference integrates the GGX lobe, but --table {} is fitted to {brdf}; drop --reference or use a GGX table",
+            args.table.as_deref().unwrap_or(std::path::Path::new("")).display()
+        );
+    }
     let reference = args.reference.then_some(ReferenceSettings { samples: args.samples, seed: args.seed });
     let evaluator = Evaluator { shading, reference, textures: TextureCache::default() };
 
-    let mut input = io::stdin().lock();
-    let mut output = BufWriter::with_capacity(1 << 16, io::stdout().lock());
-    let mut all_ok = true;
-    let mut line_number = 0u64;
-    let mut chunk: Vec<(u64, Vec<u8>)> = Vec::with_capacity(CHUNK_LINES);
-    loop {
-        chunk.clear();
-        let mut eof = false;
-        while chunk.len() < CHUNK_LINES {
+    // A reader thread hands over lines as they arrive; each batch is what has arrived by the
+    // time the previous batch was written, answered in parallel, written and flushed.
+    let (sender, receiver) = std::sync::mpsc::sync_channel::<io::Result<InputLine>>(CHUNK_LINES);
+    std::thread::spawn(move || {
+        let mut input = io::stdin().lock();
+        let mut number = 0u64;
+        loop {
             let mut bytes = Vec::new();
-            if input.read_until(b'\n', &mut bytes).context("reading stdin")? == 0 {
-                eof = true;
-                break;
+            let line = match read_line_limited(&mut input, MAX_LINE_BYTES, &mut bytes) {
+                Ok(None) => return,
+                Ok(Some(too_long)) => {
+                    number += 1;
+                    Ok(InputLine { number, bytes, too_long })
+                }
+                Err(e) => Err(e),
+            };
+            let failed = line.is_err();
+            if sender.send(line).is_err() || failed {
+                return;
             }
-            line_number += 1;
-            chunk.push((line_number, bytes));
         }
-        let answers: Vec<Option<Answer>> =
-            chunk.par_iter().map(|(number, bytes)| evaluator.answer(*number, bytes)).collect();
+    });
+    let mut output = io::stdout().lock();
+    let mut all_ok = true;
+    let mut batch: Vec<InputLine> = Vec::with_capacity(CHUNK_LINES);
+    while let Ok(first) = receiver.recv() {
+        batch.clear();
+        batch.push(first.context("reading stdin")?);
+        while batch.len() < CHUNK_LINES {
+            match receiver.try_recv() {
+                Ok(line) => batch.push(line.context("reading stdin")?),
+                Err(_) => break,
+            }
+        }
+        let answers: Vec<Option<Answer>> = batch.par_iter().map(|line| evaluator.answer_line(line)).collect();
+        let mut text = String::new();
         for answer in answers.into_iter().flatten() {
             all_ok &= answer.ok;
-            output.write_all(answer.json.as_bytes()).context("writing stdout")?;
-            output.write_all(b"\n").context("writing stdout")?;
+            text.push_str(&answer.json);
+            text.push('\n');
         }
-        if eof {
-            break;
+        output.write_all(text.as_bytes()).context("writing stdout")?;
+        output.flush().context("writing stdout")?;
+    }
+    Ok(if all_ok { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+}
+
+/// One input line: its 1-based number, its bytes (newline included) and whether it was longer
+/// than [`MAX_LINE_BYTES`] (then `bytes` holds its start only).
+struct InputLine {
+    number: u64,
+    bytes: Vec<u8>,
+    too_long: bool,
+}
+
+/// Reads one line into `bytes`, keeping at most `max` bytes of it (the rest is read and
+/// dropped): None at the end of input, else whether the line was longer than `max`.
+fn read_line_limited(input: &mut impl BufRead, max: usize, bytes: &mut Vec<u8>) -> io::Result<Option<bool>> {
+    let (mut read_any, mut too_long) = (false, false);
+    loop {
+        let buffer = match input.fill_buf() {
+            Ok(buffer) => buffer,
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        if buffer.is_empty() {
+            return Ok(read_any.then_some(too_long));
+        }
+        read_any = true;
+        let (used, done) = match buffer.iter().position(|&b| b == b'\n') {
+            Some(i) => (i + 1, true),
+            None => (buffer.len(), false),
+        };
+        let room = (max + 1).saturating_sub(bytes.len());
+        bytes.extend_from_slice(&buffer[..used.min(room)]);
+        input.consume(used);
+        let content = bytes.strip_suffix(b"\n").map_or(bytes.len(), <[u8]>::len);
+        too_long |= content > max || (!done && bytes.len() > max);
+        if done {
+            return Ok(Some(too_long));
         }
     }
-    output.flush().context("writing stdout")?;
-    Ok(if all_ok { ExitCode::SUCCESS } else { ExitCode::FAILURE })
 }
 
 #[derive(Clone, Copy)]
@@ -220,6 +288,17 @@ struct Failure<'a> {
 }
 
 impl Evaluator {
+    /// [`Self::answer`], or an error for a line longer than [`MAX_LINE_BYTES`].
+    fn answer_line(&self, line: &InputLine) -> Option<Answer> {
+        if !line.too_long {
+            return self.answer(line.number, &line.bytes);
+        }
+        let message = format!("line {} is longer than the {MAX_LINE_BYTES} bytes a query may have", line.number);
+        let id = query::recover_id(&String::from_utf8_lossy(&line.bytes));
+        let json = serde_json::to_string(&Failure { id: &id, error: &message }).unwrap_or_default();
+        Some(Answer { json, ok: false })
+    }
+
     /// The answer to input line `number` (1-based), None for a blank line. Total: a panic in
     /// the libraries becomes an error line rather than taking the other lines down with it.
     fn answer(&self, number: u64, bytes: &[u8]) -> Option<Answer> {

@@ -703,3 +703,59 @@ fn per_light_lobe_is_nearer_the_reference_beside_the_lobe() {
     let both = eval(&["--fresnel", "per-light", "--lobe", "per-light"], jsonl(&[sphere]));
     assert!(error(&both.lines[0]).contains("--fresnel per-light and --lobe per-light shade"), "{}", both.lines[0]);
 }
+
+/// A client that writes one query and waits for its answer (stdin kept open) gets it: each
+/// answer is written and flushed once its line is read, not held for a batch or end of input.
+#[test]
+fn each_answer_comes_while_stdin_stays_open() {
+    use std::io::{BufRead, BufReader};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_polylight"))
+        .arg("eval")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start polylight");
+    let mut stdin = child.stdin.take().expect("stdin");
+    let (sender, receiver) = std::sync::mpsc::channel();
+    let stdout = child.stdout.take().expect("stdout");
+    std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines() {
+            if sender.send(line.expect("stdout")).is_err() {
+                return;
+            }
+        }
+    });
+    for id in 0..3 {
+        let query = json!({"id": id, "roughness": 0.5, "view": [0, 0, 1], "two_sided": true,
+            "polygon": [[-1, -1, 1], [1, -1, 1], [1, 1, 1], [-1, 1, 1]]});
+        writeln!(stdin, "{query}").unwrap();
+        stdin.flush().unwrap();
+        let answer = receiver.recv_timeout(std::time::Duration::from_secs(60)).unwrap_or_else(|e| {
+            let _ = child.kill();
+            panic!("no answer to query {id} within 60 s while stdin is open: {e}")
+        });
+        let answer: Value = serde_json::from_str(&answer).unwrap();
+        assert_eq!(answer["id"], id, "{answer}");
+        assert!(num(&answer, "specular") > 0.0, "{answer}");
+    }
+    drop(stdin);
+    assert!(child.wait().unwrap().success());
+}
+
+/// A line longer than the limit is answered with an error naming the limit (its id recovered
+/// when it comes first); the lines around it are answered as usual.
+#[test]
+fn an_overlong_line_is_an_error_and_the_next_line_is_answered() {
+    let good = json!({"id": "after", "roughness": 0.5, "view": [0, 0, 1],
+        "polygon": [[-1, -1, 1], [1, -1, 1], [1, 1, 1], [-1, 1, 1]]});
+    let long = format!("{{\"id\": \"long\", \"pad\": \"{}\"}}\n", "x".repeat(2 << 20));
+    let run = eval(&[], format!("{long}{good}\n"));
+    assert_eq!(run.lines.len(), 2, "{:?}", run.lines);
+    let error = run.lines[0]["error"].as_str().expect("an error");
+    assert!(error.contains("line 1 is longer than the 1048576 bytes"), "{error}");
+    assert_eq!(run.lines[0]["id"], "long");
+    assert_eq!(run.lines[1]["id"], "after");
+    assert!(run.lines[1]["specular"].is_number(), "{}", run.lines[1]);
+    assert_eq!(run.status, 1, "an error line makes the exit status 1");
+}

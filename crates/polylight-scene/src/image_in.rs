@@ -6,6 +6,18 @@
 use exr::prelude::{FlatSamples, ReadChannels, ReadLayers};
 use std::path::{Path, PathBuf};
 
+/// The largest image read, checked from the file's header before anything is decoded: 16384
+/// pixels a side and 2^25 pixels (8K UHD, 7680x4320, fits). Decoded to f64 RGB such an image
+/// takes 800 MB.
+pub const MAX_IMAGE_SIDE: usize = 16384;
+/// See [`MAX_IMAGE_SIDE`].
+pub const MAX_IMAGE_PIXELS: usize = 1 << 25;
+/// The largest light texture, a side: a texture's prefilter and each query's footprint grow
+/// with its texels.
+pub const MAX_TEXTURE_SIDE: usize = 2048;
+/// The largest image file read, in bytes.
+pub const MAX_IMAGE_FILE_BYTES: u64 = 1 << 30;
+
 /// Names (lower case) of the channel prefix or layer holding the variance of the mean.
 const VARIANCE_NAMES: [&str; 2] = ["var", "variance"];
 
@@ -35,8 +47,10 @@ pub struct ImageReadError {
 
 /// Reads a PNG or EXR file ([`read_linear_image`]) as a light texture: linear RGB f32, every
 /// texel finite and non-negative (the variance, if any, is dropped).
+///
+/// Textures larger than [`MAX_TEXTURE_SIDE`] a side are refused before decoding.
 pub fn read_texture_image(path: &Path) -> Result<polylight::texture::LinearImage, ImageReadError> {
-    let image = read_linear_image(path)?;
+    let image = read_limited(path, MAX_TEXTURE_SIDE, MAX_TEXTURE_SIDE * MAX_TEXTURE_SIDE, "a light texture")?;
     let texels = image.rgb.iter().map(|p| p.map(|c| c as f32)).collect();
     polylight::texture::LinearImage::new(image.width, image.height, texels)
         .map_err(|e| ImageReadError { path: path.to_owned(), message: e.to_string() })
@@ -54,20 +68,58 @@ pub fn read_texture_image(path: &Path) -> Result<polylight::texture::LinearImage
 ///
 /// Non-finite colours and negative or non-finite variances are errors, so statistics computed
 /// from the image are always finite.
+///
+/// Limits, each an error naming it: a regular file (not a pipe or a device) of at most
+/// [`MAX_IMAGE_FILE_BYTES`], whose header gives at most [`MAX_IMAGE_SIDE`] pixels a side and
+/// [`MAX_IMAGE_PIXELS`] in all (checked before decoding, so a small file cannot claim a huge
+/// image).
 pub fn read_linear_image(path: &Path) -> Result<LinearRgbImage, ImageReadError> {
+    read_limited(path, MAX_IMAGE_SIDE, MAX_IMAGE_PIXELS, "an image")
+}
+
+fn read_limited(path: &Path, max_side: usize, max_pixels: usize, what: &str) -> Result<LinearRgbImage, ImageReadError> {
     let read = || -> Result<LinearRgbImage, String> {
+        let metadata = std::fs::metadata(path).map_err(|e| e.to_string())?;
+        if !metadata.is_file() {
+            return Err("not a regular file".to_owned());
+        }
+        if metadata.len() > MAX_IMAGE_FILE_BYTES {
+            return Err(format!(
+                "{} bytes, more than the {MAX_IMAGE_FILE_BYTES} an image file may have",
+                metadata.len()
+            ));
+        }
         let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
-        let image = if bytes.starts_with(&[0x76, 0x2f, 0x31, 0x01]) {
-            read_exr(&bytes)?
-        } else if bytes.starts_with(b"\x89PNG\r\n\x1a\n") {
-            read_png(&bytes)?
-        } else {
+        let exr = bytes.starts_with(&[0x76, 0x2f, 0x31, 0x01]);
+        if !exr && !bytes.starts_with(b"\x89PNG\r\n\x1a\n") {
             return Err("not an EXR or PNG file".to_owned());
-        };
+        }
+        let (width, height) = if exr { exr_dimensions(&bytes)? } else { png_dimensions(&bytes)? };
+        if width > max_side || height > max_side || width * height > max_pixels {
+            return Err(format!(
+                "{width}x{height} pixels, larger than {what} may be ({max_side} a side, {max_pixels} pixels in all)"
+            ));
+        }
+        let image = if exr { read_exr(&bytes)? } else { read_png(&bytes)? };
         check_finite(&image)?;
         Ok(image)
     };
     read().map_err(|message| ImageReadError { path: path.to_owned(), message })
+}
+
+/// The PNG's size from its header, nothing decoded.
+fn png_dimensions(bytes: &[u8]) -> Result<(usize, usize), String> {
+    let reader = image::ImageReader::with_format(std::io::Cursor::new(bytes), image::ImageFormat::Png);
+    let (w, h) = reader.into_dimensions().map_err(|e| format!("not a readable PNG: {e}"))?;
+    Ok((w as usize, h as usize))
+}
+
+/// The EXR's largest layer (its data window) from its headers, nothing decoded.
+fn exr_dimensions(bytes: &[u8]) -> Result<(usize, usize), String> {
+    let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(bytes), false)
+        .map_err(|e| format!("not a readable EXR: {e}"))?;
+    let sizes = meta.headers.iter().map(|h| (h.layer_size.width(), h.layer_size.height()));
+    Ok(sizes.fold((0, 0), |(w, h), (lw, lh)| (w.max(lw), h.max(lh))))
 }
 
 fn read_png(bytes: &[u8]) -> Result<LinearRgbImage, String> {

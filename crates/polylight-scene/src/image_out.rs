@@ -40,6 +40,14 @@ pub enum ImageOutError {
         /// The encoder's error.
         source: image::ImageError,
     },
+    /// The encoded file could not be written (a full disk, a missing directory, no permission).
+    #[error("writing {}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The system's error.
+        source: std::io::Error,
+    },
 }
 
 /// The file formats [`write_image`] writes.
@@ -73,26 +81,50 @@ pub fn write_image(path: &Path, image: &HdrImage, exposure_ev: f64) -> Result<()
 
 /// Writes linear RGB f32 channels `R`, `G`, `B`.
 pub fn write_exr(path: &Path, image: &HdrImage) -> Result<(), ImageOutError> {
-    let width = image.width as usize;
-    exr::prelude::write_rgb_file(path, width, image.height as usize, |x, y| {
+    use exr::prelude::{Image, SpecificChannels, Vec2, WritableImage};
+    let (width, height) = (image.width as usize, image.height as usize);
+    let channels = SpecificChannels::rgb(|Vec2(x, y)| {
         let [r, g, b] = image.pixels[x + y * width];
         (r, g, b)
-    })
-    .map_err(|source| ImageOutError::Exr { path: path.to_owned(), source })
+    });
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    Image::from_channels((width, height), channels)
+        .write()
+        .to_buffered(&mut bytes)
+        .map_err(|source| ImageOutError::Exr { path: path.to_owned(), source })?;
+    write_file(path, bytes.get_ref())
 }
 
 /// Writes an 8-bit sRGB PNG: exposure `2^exposure_ev`, [`aces_fitted`], [`srgb_oetf`].
 pub fn write_png(path: &Path, image: &HdrImage, exposure_ev: f64) -> Result<(), ImageOutError> {
-    let bytes = tonemap_to_srgb8(image, exposure_ev);
-    image::save_buffer_with_format(
-        path,
-        &bytes,
-        image.width,
-        image.height,
-        image::ColorType::Rgb8,
-        image::ImageFormat::Png,
+    write_rgb8_png(path, &tonemap_to_srgb8(image, exposure_ev), image.width, image.height)
+}
+
+/// Writes 8-bit RGB bytes (row-major, `width * height * 3` of them) as a PNG, every write error
+/// returned (the viewer's screenshots and the fit report's heat maps write through this too).
+pub fn write_rgb8_png(path: &Path, rgb: &[u8], width: u32, height: u32) -> Result<(), ImageOutError> {
+    if rgb.len() as u64 != u64::from(width) * u64::from(height) * 3 {
+        let kind = image::error::ParameterErrorKind::DimensionMismatch;
+        let source = image::ImageError::Parameter(image::error::ParameterError::from_kind(kind));
+        return Err(ImageOutError::Png { path: path.to_owned(), source });
+    }
+    let mut bytes = Vec::new();
+    image::ImageEncoder::write_image(
+        image::codecs::png::PngEncoder::new(&mut bytes),
+        rgb,
+        width,
+        height,
+        image::ExtendedColorType::Rgb8,
     )
-    .map_err(|source| ImageOutError::Png { path: path.to_owned(), source })
+    .map_err(|source| ImageOutError::Png { path: path.to_owned(), source })?;
+    write_file(path, &bytes)
+}
+
+/// The encoded file in one write, its error returned: an encoder writing through a buffered
+/// file drops the error of its last flush (a full disk gave a truncated file and success), and
+/// one that removes its file on failure removed a link standing at the path.
+fn write_file(path: &Path, bytes: &[u8]) -> Result<(), ImageOutError> {
+    std::fs::write(path, bytes).map_err(|source| ImageOutError::Io { path: path.to_owned(), source })
 }
 
 /// The PNG's bytes, RGB row-major: the pipeline of the [module docs](self).

@@ -3,6 +3,7 @@
 mod camera;
 mod emissive;
 mod error;
+mod exact;
 mod gltf_accessor;
 mod gltf_import;
 mod gltf_object;

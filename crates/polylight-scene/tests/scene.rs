@@ -436,3 +436,22 @@ fn invalid_textures_name_the_field_and_file() {
     check("shape = \"rectangle\"\ntexture = \"broken.png\"", "broken.png");
     check("shape = \"rectangle\"\ntexture = \"broken.png\"", "not a readable PNG");
 }
+
+/// Fixed-length arrays take exactly their length: extra or missing elements are errors naming
+/// the key, not silently dropped or read as the first three.
+#[test]
+fn arrays_of_the_wrong_length_are_rejected() {
+    let position = BASE.replace("position = [0, 2, 6]", "position = [0.0, 2.0, 6.5, \"junk\"]");
+    expect_error(&position, "position", "camera.position", "expected f64");
+    let position = BASE.replace("position = [0, 2, 6]", "position = [0.0, 2.0, 6.5, 1.0]");
+    expect_error(&position, "position", "camera.position", "invalid length 4, expected an array of 3 numbers");
+    let colour = BASE.replace("base_color = [0.5, 0.5, 0.5]", "base_color = [0.5, 0.5]");
+    expect_error(&colour, "base_color", "material[0].base_color", "invalid length 2");
+    let light = |body: &str| format!("{BASE}\n[[light]]\n{body}\nintensity = 1\n");
+    let colour = light("shape = \"rectangle\"\ncolor = [1, 0.75, 0.5, 0.0]");
+    expect_error(&colour, "color = [1", "light[0].color", "invalid length 4");
+    let vertex = light("vertices = [[0, 1, 0], [1, 1, 0, 7], [0, 1, 1]]");
+    expect_error(&vertex, "vertices", "light[0].vertices", "invalid length 4");
+    // Integers still count as numbers, and the well-formed scene still parses.
+    assert!(Scene::parse(&light("vertices = [[0, 1, 0], [1, 1, 0], [0, 1, 1]]"), "ok.toml").is_ok());
+}

@@ -388,8 +388,7 @@ impl App {
             Some(shot) => shot,
             None => gfx.presenter.screenshot(&gfx.device, &gfx.queue, params)?,
         };
-        image::save_buffer_with_format(path, &rgb, w, h, image::ColorType::Rgb8, image::ImageFormat::Png)
-            .map_err(|e| format!("writing {}: {e}", path.display()))
+        polylight_scene::image_out::write_rgb8_png(path, &rgb, w, h).map_err(|e| e.to_string())
     }
 
     /// The options the LTC view is shaded with now: the viewer's table, the session's horizon
@@ -908,6 +907,5 @@ fn save_window_shot(gfx: &Gfx, texture: &wgpu::Texture, path: &Path) -> Result<(
         ChannelOrder::of(format).ok_or_else(|| format!("window-shot reads 8-bit RGBA/BGRA windows, not {format:?}"))?;
     let encoder = gfx.device.create_command_encoder(&Default::default());
     let (w, h, rgb) = crate::readback::read_rgb8(&gfx.device, &gfx.queue, encoder, texture, order)?;
-    image::save_buffer_with_format(path, &rgb, w, h, image::ColorType::Rgb8, image::ImageFormat::Png)
-        .map_err(|e| format!("writing {}: {e}", path.display()))
+    polylight_scene::image_out::write_rgb8_png(path, &rgb, w, h).map_err(|e| e.to_string())
 }

@@ -581,3 +581,51 @@ fn shipped_table_albedo_matches_independent_quadrature() {
     println!("shipped table albedo: worst error {:.2e} at cell ({}, {}): {detail}", worst.0, worst.1, worst.2);
     assert!(worst.0 <= 1e-4 + 1e-7, "cell ({}, {}), {detail}: error {:.2e} > 1e-4", worst.1, worst.2, worst.0);
 }
+
+/// Resampling at the table's own size returns its cells (to f32 rounding of the texel
+/// coordinate) except in the last row, fitted at `COS_THETA_MIN` rather than at its nominal
+/// grazing view; another size keeps the BRDF; sizes out of range are refused.
+#[test]
+fn resampling_keeps_the_cells_and_the_brdf() {
+    let shipped = LtcTable::ggx();
+    let (size, same) = (shipped.size(), shipped.resampled(shipped.size()).unwrap());
+    for (a, b) in shipped.cells().zip(same.cells()).take(size * (size - 1)) {
+        let channels = |e: TableEntry| [e.m_inv[0], e.m_inv[1], e.m_inv[2], e.m_inv[3], e.norm, e.fresnel];
+        let (a, b) = (channels(a), channels(b));
+        for k in 0..a.len() {
+            assert!((a[k] - b[k]).abs() <= 1e-5 * a[k].abs().max(1.0), "{a:?} vs {b:?}");
+        }
+    }
+    let small = shipped.resampled(16).unwrap();
+    assert_eq!((small.size(), small.brdf()), (16, shipped.brdf()));
+    assert!(small.provenance().ends_with("resampled at 16x16"), "{}", small.provenance());
+    assert!(shipped.resampled(1).is_err() && shipped.resampled(100_000).is_err());
+}
+
+/// A file whose checksum is valid but whose cells no fit produces (a negative norm, a Fresnel
+/// term below 0 or above the norm) is refused, naming the cell; a norm above 1 is not refused
+/// (other BRDFs' lobes reach it).
+#[test]
+fn impossible_cells_with_a_valid_checksum_are_refused() {
+    let table = random_table(8, 5);
+    let bytes = table.to_bytes();
+    let cells_at = HEADER_LEN + table.provenance().len();
+    for (cell, channel, value, needle) in
+        [(3, 4, -1.0f32, "norm -1 is negative"), (10, 5, -5.0, "Fresnel term -5"), (20, 5, 1.5, "Fresnel term 1.5")]
+    {
+        let mut b = bytes.clone();
+        let at = cells_at + (cell * CHANNELS + channel) * 4;
+        b[at..at + 4].copy_from_slice(&value.to_le_bytes());
+        fix_crc(&mut b);
+        let e = LtcTable::from_bytes(&b).expect_err(needle);
+        assert!(matches!(e, TableError::Implausible { cell: c, .. } if c == cell), "{e:?}");
+        assert!(e.to_string().contains(needle) && e.to_string().contains(&format!("cell {cell}")), "{e}");
+    }
+    let mut b = bytes.clone();
+    let at = cells_at + (7 * CHANNELS + 4) * 4;
+    b[at..at + 4].copy_from_slice(&6.0f32.to_le_bytes());
+    fix_crc(&mut b);
+    assert!(LtcTable::from_bytes(&b).is_ok(), "norm 6 with its Fresnel term below it");
+    // The shipped table passes the same check.
+    assert!(LtcTable::from_bytes(&LtcTable::ggx().to_bytes()).is_ok());
+}

@@ -153,7 +153,5 @@ pub fn write_report(dir: &Path, report: &FitReport, table: &LtcTable, ggx: bool,
 }
 
 fn save_png(raster: &Raster, path: &Path) -> Result<()> {
-    let image = image::RgbImage::from_raw(raster.width as u32, raster.height as u32, raster.rgb.clone())
-        .context("the heat map's raster has the wrong size")?;
-    image.save(path).with_context(|| format!("writing {}", path.display()))
+    Ok(polylight_scene::image_out::write_rgb8_png(path, &raster.rgb, raster.width as u32, raster.height as u32)?)
 }

@@ -1,6 +1,7 @@
 //! The file format exactly as written: serde structs, every key spanned so that validation can
 //! name its line. Nothing here is checked beyond TOML types; see the sibling modules.
 
+use super::exact;
 use serde::Deserialize;
 use toml::Spanned;
 
@@ -24,8 +25,11 @@ pub(crate) struct RawScene {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawCamera {
+    #[serde(deserialize_with = "exact::required")]
     pub position: Spanned<[f64; 3]>,
+    #[serde(deserialize_with = "exact::required")]
     pub look_at: Spanned<[f64; 3]>,
+    #[serde(default, deserialize_with = "exact::optional")]
     pub up: Opt<[f64; 3]>,
     pub fov_y_deg: Spanned<f64>,
     pub exposure_ev: Opt<f64>,
@@ -36,6 +40,7 @@ pub(crate) struct RawCamera {
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawMaterial {
     pub name: Spanned<String>,
+    #[serde(deserialize_with = "exact::required")]
     pub base_color: Spanned<[f64; 3]>,
     pub roughness: Spanned<f64>,
     pub metallic: Opt<f64>,
@@ -65,8 +70,11 @@ pub(crate) enum RawObjectShape {
 pub(crate) struct RawObject {
     pub shape: Spanned<RawObjectShape>,
     pub path: Opt<String>,
+    #[serde(default, deserialize_with = "exact::optional")]
     pub translation: Opt<[f64; 3]>,
+    #[serde(default, deserialize_with = "exact::optional")]
     pub rotation_deg: Opt<[f64; 3]>,
+    #[serde(default, deserialize_with = "exact::optional")]
     pub scale: Opt<[f64; 3]>,
     pub material: Opt<String>,
     pub emissive_lights: Opt<bool>,
@@ -102,25 +110,36 @@ impl RawLightShape {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawLight {
+    #[serde(default, deserialize_with = "exact::optional_points")]
     pub vertices: Opt<Vec<Spanned<[f64; 3]>>>,
     pub shape: Opt<RawLightShape>,
     pub sides: Opt<i64>,
+    #[serde(default, deserialize_with = "exact::optional")]
     pub translation: Opt<[f64; 3]>,
+    #[serde(default, deserialize_with = "exact::optional")]
     pub rotation_deg: Opt<[f64; 3]>,
+    #[serde(default, deserialize_with = "exact::optional")]
     pub scale: Opt<[f64; 3]>,
+    #[serde(default, deserialize_with = "exact::optional")]
     pub color: Opt<[f64; 3]>,
     pub intensity: Spanned<f64>,
     pub two_sided: Opt<bool>,
     /// Textured quads only.
     pub texture: Opt<String>,
     /// Shape lights only (`polylight eval`'s names).
+    #[serde(default, deserialize_with = "exact::optional")]
     pub p0: Opt<[f64; 3]>,
+    #[serde(default, deserialize_with = "exact::optional")]
     pub p1: Opt<[f64; 3]>,
     pub radius: Opt<f64>,
     pub caps: Opt<bool>,
+    #[serde(default, deserialize_with = "exact::optional")]
     pub center: Opt<[f64; 3]>,
+    #[serde(default, deserialize_with = "exact::optional")]
     pub normal: Opt<[f64; 3]>,
+    #[serde(default, deserialize_with = "exact::optional")]
     pub axis_u: Opt<[f64; 3]>,
+    #[serde(default, deserialize_with = "exact::optional")]
     pub axis_v: Opt<[f64; 3]>,
 }
 

@@ -82,6 +82,15 @@ pub enum TableError {
         /// Channel index.
         channel: usize,
     },
+    /// A finite value no fitted table file holds: a negative norm, or a Fresnel term outside
+    /// `[0, norm]`.
+    #[error("table cell {cell} is impossible: {message}")]
+    Implausible {
+        /// Cell index.
+        cell: usize,
+        /// What is wrong.
+        message: String,
+    },
     /// The provenance is not UTF-8.
     #[error("table provenance is not UTF-8")]
     Provenance,
@@ -92,6 +101,26 @@ pub(super) fn check_finite(cells: &[[f32; CHANNELS]]) -> Result<(), TableError> 
         if let Some(channel) = c.iter().position(|x| !x.is_finite()) {
             return Err(TableError::NotFinite { cell, channel });
         }
+    }
+    Ok(())
+}
+
+/// A table file's cells are ones a fit can produce: `0 <= fresnel <= norm` (the norm integrates
+/// a non-negative lobe, the Fresnel term the same lobe weighed by `(1 - V.H)^5 <= 1`), so a
+/// corrupt file with a valid checksum cannot shade negative light. (The norm has no upper
+/// bound: lobes fitted to other BRDFs, e.g. sheen near grazing, exceed 1.) (A singular `M^-1` is accepted:
+/// shading falls back to the table's averages there.)
+fn check_plausible(cells: &[[f32; CHANNELS]]) -> Result<(), TableError> {
+    for (cell, c) in cells.iter().enumerate() {
+        let (norm, fresnel) = (c[4], c[5]);
+        let message = if norm < 0.0 {
+            format!("norm {norm} is negative")
+        } else if !(0.0..=norm * (1.0 + 1e-4) + 1e-7).contains(&fresnel) {
+            format!("Fresnel term {fresnel} is outside [0, norm = {norm}]")
+        } else {
+            continue;
+        };
+        return Err(TableError::Implausible { cell, message });
     }
     Ok(())
 }
@@ -183,6 +212,7 @@ impl LtcTable {
             })
             .collect();
         check_finite(&cells)?;
+        check_plausible(&cells)?;
         Ok(Self { size, cells, provenance, brdf })
     }
 
