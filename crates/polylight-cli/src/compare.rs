@@ -96,6 +96,15 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
         );
     }
     let eps = metric::reference_eps(&b.rgb);
+    if eps <= metric::EPS_MIN {
+        eprintln!(
+            "polylight compare: warning: B ({}) is black, so eps is its floor {:e}: every non-black pixel of A has a \
+             relative error near |a| / {:e}; judge by the RMSE instead",
+            args.b.display(),
+            metric::EPS_MIN,
+            metric::EPS_MIN
+        );
+    }
     let rel = metric::relative_errors(&a.rgb, &b.rgb, eps);
     let stats = metric::compare((a.width, a.height), &a.rgb, &b.rgb, b.variance.as_deref(), &rel, eps, args.k);
     let heatmap = args.heatmap.clone().unwrap_or_else(|| default_heatmap(&args.a, &args.b));
@@ -119,10 +128,12 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
 
 fn print_text(args: &CompareArgs, s: &CompareStats, heatmap: &Path) {
     println!("A: {}\nB: {} (reference)\nsize: {}x{}", args.a.display(), args.b.display(), s.width, s.height);
-    println!(
-        "relative error per pixel, mean over R, G, B of |a-b| / max(|b|, eps), eps = {:.3e} ({} x B's mean luminance):",
-        s.eps, EPS_FRACTION
-    );
+    let why = if s.eps <= metric::EPS_MIN {
+        "the floor: B is black".to_owned()
+    } else {
+        format!("{EPS_FRACTION} x B's mean luminance")
+    };
+    println!("relative error per pixel, mean over R, G, B of |a-b| / max(|b|, eps), eps = {:.3e} ({why}):", s.eps);
     println!(
         "  mean    {:.6}\n  median  {:.6}\n  p90     {:.6}\n  p99     {:.6}",
         s.mean_rel, s.median_rel, s.p90_rel, s.p99_rel

@@ -32,10 +32,20 @@ pub struct PrefilterArgs {
 }
 
 pub fn run(args: &PrefilterArgs) -> Result<ExitCode> {
+    let out = args.out.clone().unwrap_or_else(|| args.image.with_extension("pltex"));
+    // The output would replace the image it is made from.
+    let same = |a: &std::path::Path, b: &std::path::Path| match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    };
+    anyhow::ensure!(
+        !same(&args.image, &out),
+        "--out {} is the input image itself; write the .pltex elsewhere",
+        out.display()
+    );
     let image = read_texture_image(&args.image)?;
     let levels = args.levels.unwrap_or_else(|| PrefilteredTexture::default_levels(image.width(), image.height()));
     let texture = PrefilteredTexture::with_levels(&image, levels).context("--levels")?;
-    let out = args.out.clone().unwrap_or_else(|| args.image.with_extension("pltex"));
     texture.write(&out)?;
     eprintln!(
         "wrote {}: {}x{} texels, {} levels (sharpest {}x{} with its border)",

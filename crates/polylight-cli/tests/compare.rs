@@ -321,3 +321,17 @@ fn heat_map_is_written_with_the_image_size() {
     let mid = map.get_pixel(2, 2).0;
     assert!(mid.iter().zip([0x21u8, 0x90, 0x8c]).all(|(&m, e)| m.abs_diff(e) <= 1), "{mid:?}");
 }
+
+/// A black reference leaves eps at its floor: the comparison still runs, and says so on stderr
+/// and in its text, rather than reporting huge relative errors as if they were meaningful.
+#[test]
+fn a_black_reference_is_named_as_such() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a.exr"), dir.path().join("b.exr"));
+    write_exr(&a, 4, 3, &pixels(4, 3, |x, _| [x as f32 * 0.1, 0.0, 0.0]), None);
+    write_exr(&b, 4, 3, &pixels(4, 3, |_, _| [0.0; 3]), None);
+    let run = compare(&a, &b, &["--heatmap", dir.path().join("h.png").to_str().unwrap()]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    assert!(run.stderr.contains("is black, so eps is its floor 1e-12"), "{}", run.stderr);
+    assert!(run.stdout.contains("eps = 1.000e-12 (the floor: B is black)"), "{}", run.stdout);
+}

@@ -322,6 +322,11 @@ fn bad_cases() -> Vec<(String, Vec<&'static str>, Value)> {
             json!("view str"),
         ),
         (
+            with("view NaN", &format!(r#""alpha": 0.25, "view": [1, "NaN", 2], {p}"#)),
+            vec!["field `view`", "element 1 is the string \"NaN\""],
+            json!("view NaN"),
+        ),
+        (
             with("view inf", &format!(r#""alpha": 0.25, "view": [0, 0, Infinity], {p}"#)),
             vec!["field `view`"],
             json!("view inf"),

@@ -88,6 +88,14 @@ fn prefilter_writes_the_set_eval_and_the_core_read() {
     let out = polylight(&["prefilter", "missing.png"], "", dir.path());
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("missing.png"));
+    // The output may not replace its source, named either way.
+    let before = std::fs::read(dir.path().join("glass.png")).unwrap();
+    for out_name in ["glass.png", "./glass.png"] {
+        let out = polylight(&["prefilter", "glass.png", "--out", out_name], "", dir.path());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains("is the input image itself"), "{err}");
+    }
+    assert_eq!(std::fs::read(dir.path().join("glass.png")).unwrap(), before, "the source was changed");
 }
 
 #[test]

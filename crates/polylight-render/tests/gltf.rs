@@ -361,6 +361,11 @@ fn unusable_gltf_content_is_an_error_naming_what() {
         (Box::new(|j| j["materials"][0]["pbrMetallicRoughness"]["baseColorFactor"][0] = 2.0.into()), "baseColorFactor"),
         (Box::new(|j| j["buffers"][0]["uri"] = "missing.bin".into()), "cannot read glTF"),
         (Box::new(|j| j["nodes"][0]["scale"] = vec![0.0, 1.0, 1.0].into()), "singular"),
+        (Box::new(|j| j["asset"]["version"] = "1.0".into()), "only glTF 2.x files are read"),
+        (Box::new(|j| j["buffers"][0]["uri"] = "/etc/passwd".into()), "buffers[0].uri `/etc/passwd`: only files in"),
+        (Box::new(|j| j["buffers"][0]["uri"] = "../cube.bin".into()), "buffers[0].uri `../cube.bin`"),
+        (Box::new(|j| j["buffers"][0]["uri"] = "sub/%2E%2E/../x.bin".into()), "no absolute path, scheme or `..`"),
+        (Box::new(|j| j["buffers"][0]["uri"] = "file:///etc/passwd".into()), "buffers[0].uri `file:"),
     ];
     for (case, (edit, expected)) in cases.into_iter().enumerate() {
         let shown = edited_cube_error(case, edit);

@@ -40,6 +40,20 @@ pub enum ImageOutError {
         /// The encoder's error.
         source: image::ImageError,
     },
+    /// A pixel is infinite or NaN: no image file is written with one.
+    #[error("writing {}: pixel ({x}, {y}) of the {what} is not finite ({value:?}); nothing was written", path.display())]
+    NotFinite {
+        /// The file.
+        path: PathBuf,
+        /// What holds it (`image`, `variance`).
+        what: &'static str,
+        /// Its column.
+        x: u32,
+        /// Its row.
+        y: u32,
+        /// Its value.
+        value: [f32; 3],
+    },
     /// The encoded file could not be written (a full disk, a missing directory, no permission).
     #[error("writing {}: {source}", path.display())]
     Io {
@@ -81,6 +95,7 @@ pub fn write_image(path: &Path, image: &HdrImage, exposure_ev: f64) -> Result<()
 
 /// Writes linear RGB f32 channels `R`, `G`, `B`.
 pub fn write_exr(path: &Path, image: &HdrImage) -> Result<(), ImageOutError> {
+    check_finite(path, image, "image")?;
     use exr::prelude::{Image, SpecificChannels, Vec2, WritableImage};
     let (width, height) = (image.width as usize, image.height as usize);
     let channels = SpecificChannels::rgb(|Vec2(x, y)| {
@@ -92,11 +107,12 @@ pub fn write_exr(path: &Path, image: &HdrImage) -> Result<(), ImageOutError> {
         .write()
         .to_buffered(&mut bytes)
         .map_err(|source| ImageOutError::Exr { path: path.to_owned(), source })?;
-    write_file(path, bytes.get_ref())
+    write_encoded(path, bytes.get_ref())
 }
 
 /// Writes an 8-bit sRGB PNG: exposure `2^exposure_ev`, [`aces_fitted`], [`srgb_oetf`].
 pub fn write_png(path: &Path, image: &HdrImage, exposure_ev: f64) -> Result<(), ImageOutError> {
+    check_finite(path, image, "image")?;
     write_rgb8_png(path, &tonemap_to_srgb8(image, exposure_ev), image.width, image.height)
 }
 
@@ -117,13 +133,28 @@ pub fn write_rgb8_png(path: &Path, rgb: &[u8], width: u32, height: u32) -> Resul
         image::ExtendedColorType::Rgb8,
     )
     .map_err(|source| ImageOutError::Png { path: path.to_owned(), source })?;
-    write_file(path, &bytes)
+    write_encoded(path, &bytes)
 }
 
-/// The encoded file in one write, its error returned: an encoder writing through a buffered
+/// [`ImageOutError::NotFinite`] at the first pixel of `image` that is not finite (`what` names
+/// the image: `image`, `variance`).
+pub fn check_finite(path: &Path, image: &HdrImage, what: &'static str) -> Result<(), ImageOutError> {
+    match image.pixels.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        None => Ok(()),
+        Some(i) => Err(ImageOutError::NotFinite {
+            path: path.to_owned(),
+            what,
+            x: (i % image.width as usize) as u32,
+            y: (i / image.width as usize) as u32,
+            value: image.pixels[i],
+        }),
+    }
+}
+
+/// An encoded file in one write, its error returned: an encoder writing through a buffered
 /// file drops the error of its last flush (a full disk gave a truncated file and success), and
 /// one that removes its file on failure removed a link standing at the path.
-fn write_file(path: &Path, bytes: &[u8]) -> Result<(), ImageOutError> {
+pub fn write_encoded(path: &Path, bytes: &[u8]) -> Result<(), ImageOutError> {
     std::fs::write(path, bytes).map_err(|source| ImageOutError::Io { path: path.to_owned(), source })
 }
 

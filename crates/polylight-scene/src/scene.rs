@@ -17,6 +17,13 @@ mod shape_light;
 mod source;
 mod transform;
 
+/// The largest coordinate (and scale, angle or radius) a scene may hold, in absolute value: far
+/// below where f32 renderers overflow (their squares reach 1e24 at most).
+pub const MAX_COORDINATE: f64 = 1e12;
+/// The largest radiance (colour x intensity, times the brightest texel of a textured light) a
+/// light may have: its image, and the square in a reference's variance, stay finite in f32.
+pub const MAX_RADIANCE: f64 = 1e15;
+
 pub use camera::Camera;
 pub use error::SceneError;
 pub use light::{Light, LightShape};
@@ -57,12 +64,22 @@ pub struct Scene {
 
 impl Scene {
     /// Reads and validates the scene file at `path`; errors name the path (as given), the line
-    /// and the field. glTF `path`s and light `texture` files resolve relative to the scene file's
+    /// and the field (`(text)` for bytes that are not UTF-8). glTF `path`s and light `texture` files resolve relative to the scene file's
     /// folder.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SceneError> {
         let path = path.as_ref();
-        let text =
-            std::fs::read_to_string(path).map_err(|source| SceneError::Read { path: path.to_owned(), source })?;
+        let bytes = std::fs::read(path).map_err(|source| SceneError::Read { path: path.to_owned(), source })?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+            let line = valid.iter().filter(|&&b| b == b'\n').count() + 1;
+            let column = valid.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+            SceneError::Invalid {
+                file: path.display().to_string(),
+                line,
+                field: "(text)".into(),
+                message: format!("not valid UTF-8 at byte {} (column {column})", valid.len()),
+            }
+        })?;
         Self::parse_in(&text, &path.display().to_string(), path.parent().unwrap_or(Path::new("")))
     }
 
@@ -104,6 +121,7 @@ impl Scene {
                     objects.push(Object::parse_primitive(&src, raw_object, shape, &at, o.span(), &by_name)?);
                 }
                 None => {
+                    let (first_mesh, first_light) = (meshes.len(), emissive.len());
                     let parts = gltf_object::SceneParts {
                         materials: &mut materials,
                         by_name: &mut by_name,
@@ -112,6 +130,10 @@ impl Scene {
                         lights: &mut emissive,
                     };
                     objects.extend(gltf_object::parse_gltf_object(&src, raw_object, &at, o.span(), base_dir, parts)?);
+                    // The file's positions as read (local), and its emissive lights (world).
+                    let points = meshes[first_mesh..].iter().flat_map(|m| m.positions.iter().copied());
+                    let points = points.chain(emissive[first_light..].iter().flat_map(|l: &Light| l.vertices.clone()));
+                    within_extent(&src, points, &at, o.span())?;
                 }
             }
         }
@@ -120,9 +142,15 @@ impl Scene {
             let (at, raw_light) = (format!("light[{i}]"), l.get_ref());
             match raw_light.shape.as_ref().map(|s| *s.get_ref()) {
                 Some(kind) if kind.is_shape_light() => {
-                    shape_lights.push(ShapeLight::parse(&src, raw_light, kind, &at, l.span())?);
+                    let light = ShapeLight::parse(&src, raw_light, kind, &at, l.span())?;
+                    within_extent(&src, shape_extent(&light.shape), &at, l.span())?;
+                    shape_lights.push(light);
                 }
-                _ => lights.push(Light::parse(&src, raw_light, &at, l.span(), base_dir, &mut textures)?),
+                _ => {
+                    let light = Light::parse(&src, raw_light, &at, l.span(), base_dir, &mut textures)?;
+                    within_extent(&src, light.vertices.iter().copied(), &at, l.span())?;
+                    lights.push(light);
+                }
             }
         }
         lights.extend(emissive);
@@ -135,5 +163,33 @@ impl Scene {
     #[must_use]
     pub fn default_scene() -> Self {
         Self::parse(DEFAULT_SCENE_TOML, "scenes/default.toml").expect("the built-in default scene is valid (tested)")
+    }
+}
+
+/// The world-space points of a shape light, with its radius as a point's offset.
+fn shape_extent(shape: &polylight::shape::Shape) -> Vec<glam::DVec3> {
+    use polylight::shape::Shape;
+    match shape {
+        Shape::Tube(t) => vec![t.p0(), t.p1(), glam::DVec3::splat(t.radius())],
+        Shape::Ellipse(e) => vec![e.center(), e.center() + e.axis_u(), e.center() + e.axis_v()],
+        Shape::Sphere(s) => vec![s.center(), glam::DVec3::splat(s.radius())],
+    }
+}
+
+/// Every point (after the element's transform) within [`MAX_COORDINATE`] of the origin, so
+/// that the f32 renderers' differences and squares stay finite; the error names the element.
+fn within_extent(
+    src: &Source<'_>,
+    points: impl IntoIterator<Item = glam::DVec3>,
+    at: &str,
+    table: std::ops::Range<usize>,
+) -> Result<(), SceneError> {
+    match points.into_iter().find(|p| !p.is_finite() || p.abs().max_element() > MAX_COORDINATE) {
+        None => Ok(()),
+        Some(p) => Err(src.error(
+            table,
+            at,
+            format!("a point of it lies at {:?}, beyond the ±{MAX_COORDINATE:e} a scene may span", p.to_array()),
+        )),
     }
 }

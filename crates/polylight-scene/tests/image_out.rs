@@ -99,3 +99,19 @@ fn only_regular_files_are_read() {
         assert!(err.contains("not a regular file"), "{err}");
     }
 }
+
+/// No image file holds inf or NaN: writing one is an error naming the pixel, and no file is
+/// left behind.
+#[test]
+fn non_finite_pixels_are_refused_and_nothing_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut bad = image();
+    bad.pixels[3 + 64] = [1.0, f32::INFINITY, 0.0];
+    for name in ["inf.png", "inf.exr"] {
+        let path = dir.path().join(name);
+        let err = write_image(&path, &bad, 0.0).expect_err(name);
+        assert!(matches!(err, ImageOutError::NotFinite { x: 3, y: 1, .. }), "{err:?}");
+        assert!(err.to_string().contains("pixel (3, 1)"), "{err}");
+        assert!(!path.exists(), "{name} was written");
+    }
+}

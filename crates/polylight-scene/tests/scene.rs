@@ -455,3 +455,39 @@ fn arrays_of_the_wrong_length_are_rejected() {
     // Integers still count as numbers, and the well-formed scene still parses.
     assert!(Scene::parse(&light("vertices = [[0, 1, 0], [1, 1, 0], [0, 1, 1]]"), "ok.toml").is_ok());
 }
+
+/// Values whose renders would overflow f32 are refused by name: coordinates, scales and radii
+/// beyond ±1e12, radiance (colour x intensity) beyond 1e15, and transformed points beyond 1e12.
+#[test]
+fn values_beyond_what_f32_renderers_hold_are_refused() {
+    let light = |body: &str| format!("{BASE}\n[[light]]\n{body}\n");
+    let quad = "shape = \"rectangle\"\ntranslation = [0, 2, 0]\nrotation_deg = [90, 0, 0]";
+    expect_error(&light(&format!("{quad}\nintensity = 1e39")), "intensity", "light[0].intensity", "reaches 1e39");
+    let bright = light(&format!("{quad}\ncolor = [20, 1, 1]\nintensity = 1e14"));
+    expect_error(&bright, "intensity", "light[0].intensity", "more than the 1e15");
+    assert!(Scene::parse(&light(&format!("{quad}\nintensity = 1e14")), "ok.toml").is_ok());
+    let huge = light(&format!("{quad}\nscale = [1e20, 1e20, 1]\nintensity = 1"));
+    expect_error(&huge, "scale = [1e20", "light[0].scale", "within ±1e12");
+    let disk = light("shape = \"disk\"\ncenter = [0, 2, 0]\nnormal = [0, -1, 0]\nradius = 1e300\nintensity = 1");
+    expect_error(&disk, "radius", "light[0].radius", "within ±1e12");
+    let camera = BASE.replace("position = [0, 2, 6]", "position = [1e300, 2, 6.5]");
+    expect_error(&camera, "position", "camera.position", "within ±1e12");
+    // Each key in range, their product not: the transformed light is refused as a whole.
+    let far = light("shape = \"rectangle\"\ntranslation = [1e12, 0, 0]\nscale = [1e11, 1e11, 1]\nintensity = 1");
+    expect_error(&far, "[[light]]", "light[0]", "beyond the ±1e12 a scene may span");
+}
+
+/// A file that is not UTF-8 is an error at the line (and column) of the first bad byte.
+#[test]
+fn invalid_utf8_names_its_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("latin1.toml");
+    let mut bytes = BASE.as_bytes().to_vec();
+    let at = BASE.find("name = \"grey\"").unwrap() + "name = \"gr".len();
+    bytes[at] = 0xE9; // 'é' in Latin-1, never valid alone in UTF-8
+    std::fs::write(&path, &bytes).unwrap();
+    let err = Scene::load(&path).expect_err("not UTF-8");
+    let line = line_of(BASE, "name = \"grey\"");
+    assert_eq!(err.line(), Some(line), "{err}");
+    assert!(err.to_string().contains("not valid UTF-8") && err.to_string().contains("column 11"), "{err}");
+}

@@ -100,6 +100,13 @@ impl Polygon {
         // Area below (1e-12 diameter)^2 is indistinguishable from rounding noise.
         let area2 = newell.length();
         if area2.is_nan() || area2 <= 1e-12 * diameter * diameter {
+            // No net area, yet the vertices may span a plane: a figure-eight whose two lobes
+            // cancel is self-intersecting, not degenerate.
+            if let Some(plane) = spanning_normal(vertices, diameter)
+                && let Some((first, second)) = crossing_edges(vertices, plane)
+            {
+                return Err(PolygonError::SelfIntersecting { first, second });
+            }
             return Err(PolygonError::Degenerate);
         }
         let normal = newell.normalize();
@@ -187,6 +194,16 @@ pub fn newell_normal(vertices: &[DVec3]) -> DVec3 {
     let n = vertices.len();
     let o = vertices[0];
     (1..n.saturating_sub(1)).map(|i| (vertices[i] - o).cross(vertices[i + 1] - o)).sum::<DVec3>()
+}
+
+/// A unit normal of a plane the vertices span (the largest `(v_i - v_0) x (v_j - v_0)`), None
+/// when they are collinear to rounding.
+fn spanning_normal(vertices: &[DVec3], diameter: f64) -> Option<DVec3> {
+    let o = vertices[0];
+    let largest = (1..vertices.len())
+        .flat_map(|i| (i + 1..vertices.len()).map(move |j| (vertices[i] - o).cross(vertices[j] - o)))
+        .max_by(|a, b| a.length_squared().total_cmp(&b.length_squared()))?;
+    (largest.length() > 1e-12 * diameter * diameter).then(|| largest.normalize())
 }
 
 /// The first pair of non-adjacent edges (edge `i` joins vertices `i` and `i + 1`) that cross

@@ -589,6 +589,11 @@ fn polygon_new_reports_what_is_wrong() {
     let e = err(&bow_tie);
     assert_eq!(e, PolygonError::SelfIntersecting { first: 0, second: 2 });
     assert!(e.to_string().contains("edge 0") && e.to_string().contains("edge 2"), "message: {e}");
+    // A symmetric bow tie: its lobes cancel to a zero Newell normal, and it is still called
+    // self-intersecting, not degenerate.
+    let symmetric =
+        [DVec3::new(0.0, 0.0, 1.0), DVec3::new(1.0, 1.0, 1.0), DVec3::new(1.0, 0.0, 1.0), DVec3::new(0.0, 1.0, 1.0)];
+    assert_eq!(err(&symmetric), PolygonError::SelfIntersecting { first: 0, second: 2 });
     // A vertex touching a non-adjacent edge.
     let touching = [
         DVec3::new(0.0, 0.0, 1.0),

@@ -203,16 +203,22 @@ pub(super) fn number(field: &str, value: &Value) -> Result<f64, String> {
     }
 }
 
-/// `[x, y, z]`, all finite numbers.
+/// `[x, y, z]`, all finite numbers; an array of 3 with a bad element names that element.
 pub(super) fn vec3(value: &Value) -> Result<DVec3, String> {
-    let coords = match value {
-        Value::Array(items) if items.len() == 3 => items.iter().map(Value::as_f64).collect::<Option<Vec<f64>>>(),
-        _ => None,
+    let Value::Array(items) = value else {
+        return Err(format!("expected 3 numbers [x, y, z], got {}", kind(value)));
     };
-    match coords {
-        Some(c) if c.iter().all(|x| x.is_finite()) => Ok(DVec3::new(c[0], c[1], c[2])),
-        _ => Err(format!("expected 3 numbers [x, y, z], got {}", kind(value))),
+    if items.len() != 3 {
+        return Err(format!("expected 3 numbers [x, y, z], got {}", kind(value)));
     }
+    let mut c = [0.0; 3];
+    for (i, (slot, item)) in c.iter_mut().zip(items).enumerate() {
+        *slot = match item.as_f64() {
+            Some(x) if x.is_finite() => x,
+            _ => return Err(format!("expected 3 numbers [x, y, z], element {i} is {}", kind(item))),
+        };
+    }
+    Ok(DVec3::from_array(c))
 }
 
 fn vertices(value: &Value) -> Result<Vec<DVec3>, String> {

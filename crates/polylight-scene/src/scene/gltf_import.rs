@@ -80,6 +80,23 @@ fn import_unguarded(path: &Path) -> Result<GltfFile, GltfError> {
     let read = |e: gltf::Error| GltfError::Read(e.to_string());
     let gltf::Gltf { document, blob } = gltf::Gltf::from_slice_without_validation(&bytes).map_err(read)?;
     let json = document.into_json();
+    if !json.asset.version.starts_with("2.") {
+        return Err(GltfError::Read(format!(
+            "asset.version is \"{}\": only glTF 2.x files are read",
+            json.asset.version
+        )));
+    }
+    for (i, buffer) in json.buffers.iter().enumerate() {
+        if let Some(uri) = buffer.uri.as_deref()
+            && !uri.starts_with("data:")
+            && !is_contained(uri)
+        {
+            return Err(GltfError::Read(format!(
+                "buffers[{i}].uri `{uri}`: only files in the glTF file's folder or below it are read \
+                 (no absolute path, scheme or `..`)"
+            )));
+        }
+    }
     // gltf-json 1.4's validation indexes `accessors` by each POSITION attribute unchecked
     // (mesh.rs, `primitive_validate_hook`): check those indices before it runs.
     for (m, mesh) in json.meshes.iter().enumerate() {
@@ -275,4 +292,14 @@ fn read_primitive(
         None => TriangleMesh::area_weighted_normals(&positions, &triangles),
     };
     Ok(TriangleMesh { positions, normals, triangles })
+}
+
+/// Whether a buffer URI names a file in the glTF file's folder or below: relative, without a
+/// scheme or drive, and no `..` segment (percent-encoded or not), so that a file cannot make
+/// the importer read `/etc/passwd` or `../secret`.
+fn is_contained(uri: &str) -> bool {
+    let decoded =
+        uri.replace("%2e", ".").replace("%2E", ".").replace("%2f", "/").replace("%2F", "/").replace('\\', "/");
+    let relative = !decoded.starts_with('/') && !decoded.contains(':');
+    relative && decoded.split('/').all(|segment| segment != "..")
 }

@@ -106,6 +106,13 @@ impl Light {
         if !(intensity.is_finite() && intensity >= 0.0) {
             return Err(format!("intensity must be finite and >= 0, got {intensity}"));
         }
+        if color.max_element() * intensity > super::MAX_RADIANCE {
+            return Err(format!(
+                "radiance {:e} is more than the {:e} a light may have",
+                color.max_element() * intensity,
+                super::MAX_RADIANCE
+            ));
+        }
         let polygon = Polygon::new(&vertices).map_err(|e| e.to_string())?;
         Ok(Self { vertices, color, intensity, two_sided, polygon, texture: None })
     }
@@ -220,10 +227,6 @@ impl Light {
             }
         };
         let color = raw.color.as_ref().map_or(Ok(DVec3::ONE), |c| src.color(c, &field("color")))?;
-        let intensity = src.finite(&raw.intensity, &field("intensity"))?;
-        if intensity < 0.0 {
-            return Err(src.error(raw.intensity.span(), field("intensity"), format!("must be >= 0, got {intensity}")));
-        }
         let two_sided = raw.two_sided.as_ref().is_some_and(|t| *t.get_ref());
         let texture = match &raw.texture {
             None => None,
@@ -239,6 +242,8 @@ impl Light {
                 Some(texture)
             }
         };
+        let texel = texture.as_ref().map_or(1.0, |t| f64::from(t.brightest_texel()));
+        let intensity = src.intensity(&raw.intensity, color, texel, &field("intensity"))?;
         Ok(Self { vertices, color, intensity, two_sided, polygon, texture })
     }
 }

@@ -28,6 +28,12 @@ impl LightTexture {
         Ok(Self { path: path.to_owned(), texture: Arc::new(texture) })
     }
 
+    /// The largest texel channel of the image (level 0).
+    #[must_use]
+    pub fn brightest_texel(&self) -> f32 {
+        self.texture.levels()[0].texels().iter().flatten().fold(0.0, |m: f32, &c| m.max(c))
+    }
+
     /// The original image, unfiltered: level 0 of the prefiltered set (blur 0) without its
     /// border. What the Monte Carlo reference samples.
     #[must_use]

@@ -81,7 +81,7 @@ impl ShapeLight {
             None => Err(src.error(table.clone(), field(key), format!("shape = \"{name}\" needs `{key}`"))),
         };
         let radius = || match &raw.radius {
-            Some(r) => src.finite(r, &field("radius")),
+            Some(r) => src.length(r, &field("radius")),
             None => Err(src.error(table.clone(), field("radius"), format!("shape = \"{name}\" needs `radius`"))),
         };
         let sides = if raw.two_sided.as_ref().is_some_and(|t| *t.get_ref()) { Sides::Two } else { Sides::One };
@@ -103,10 +103,7 @@ impl ShapeLight {
         }
         .map_err(|e| shape_error(src, raw, at, table.clone(), &e))?;
         let color = raw.color.as_ref().map_or(Ok(DVec3::ONE), |c| src.color(c, &field("color")))?;
-        let intensity = src.finite(&raw.intensity, &field("intensity"))?;
-        if intensity < 0.0 {
-            return Err(src.error(raw.intensity.span(), field("intensity"), format!("must be >= 0, got {intensity}")));
-        }
+        let intensity = src.intensity(&raw.intensity, color, 1.0, &field("intensity"))?;
         Ok(Self { shape, color, intensity })
     }
 }

@@ -1,7 +1,7 @@
 //! The text being parsed: turns byte spans into lines and builds [`SceneError`]s, and the
 //! small value checks (finite numbers, ranges) every table shares.
 
-use super::SceneError;
+use super::{MAX_COORDINATE, MAX_RADIANCE, SceneError};
 use glam::DVec3;
 use std::ops::Range;
 use toml::Spanned;
@@ -104,8 +104,28 @@ impl Source<'_> {
         }
     }
 
-    /// A vector of three finite numbers.
+    /// A geometric vector (position, direction, scale, angles): three finite numbers within
+    /// [`MAX_COORDINATE`] of 0.
     pub fn vec3(&self, value: &Spanned<[f64; 3]>, field: &str) -> Result<DVec3, SceneError> {
+        let v = self.finite3(value, field)?;
+        if v.abs().max_element() <= MAX_COORDINATE {
+            Ok(v)
+        } else {
+            Err(self.error(value.span(), field, format!("must be within ±{MAX_COORDINATE:e}, got {:?}", v.to_array())))
+        }
+    }
+
+    /// A length (a radius): a finite number within [`MAX_COORDINATE`] of 0.
+    pub fn length(&self, value: &Spanned<f64>, field: &str) -> Result<f64, SceneError> {
+        let v = self.finite(value, field)?;
+        if v.abs() <= MAX_COORDINATE {
+            Ok(v)
+        } else {
+            Err(self.error(value.span(), field, format!("must be within ±{MAX_COORDINATE:e}, got {v:e}")))
+        }
+    }
+
+    fn finite3(&self, value: &Spanned<[f64; 3]>, field: &str) -> Result<DVec3, SceneError> {
         let v = DVec3::from_array(*value.get_ref());
         if v.is_finite() {
             Ok(v)
@@ -114,9 +134,31 @@ impl Source<'_> {
         }
     }
 
+    /// A light's `intensity`: finite, >= 0, and with the light's colour and brightest texel
+    /// (`texel`, 1 without a texture) at most [`MAX_RADIANCE`].
+    pub fn intensity(&self, value: &Spanned<f64>, color: DVec3, texel: f64, field: &str) -> Result<f64, SceneError> {
+        let intensity = self.finite(value, field)?;
+        if intensity < 0.0 {
+            return Err(self.error(value.span(), field, format!("must be >= 0, got {intensity}")));
+        }
+        let brightest = color.max_element() * intensity * texel;
+        if brightest > MAX_RADIANCE {
+            return Err(self.error(
+                value.span(),
+                field,
+                format!(
+                    "the light's radiance (colour x intensity{}) reaches {brightest:e}, more than the {MAX_RADIANCE:e} \
+                     a light may have (f32 images and their variances must stay finite)",
+                    if texel == 1.0 { "" } else { " x brightest texel" }
+                ),
+            ));
+        }
+        Ok(intensity)
+    }
+
     /// A colour: three finite numbers, none negative.
     pub fn color(&self, value: &Spanned<[f64; 3]>, field: &str) -> Result<DVec3, SceneError> {
-        let v = self.vec3(value, field)?;
+        let v = self.finite3(value, field)?;
         if v.min_element() < 0.0 {
             return Err(self.error(
                 value.span(),
