@@ -144,6 +144,6 @@ pub mod tonemap_table;
 pub use hdr_image::HdrImage;
 pub use image_out::{ImageFormat, ImageOutError, write_image};
 pub use scene::{
-    Camera, Light, LightShape, LightTexture, MAX_COORDINATE, MAX_RADIANCE, Material, Object, ObjectShape, Scene,
-    SceneError, ShapeLight, Transform, TriangleMesh,
+    Camera, Light, LightShape, LightTexture, MAX_COORDINATE, MAX_RADIANCE, MAX_SCENE_BYTES, Material, Object,
+    ObjectShape, Scene, SceneError, ShapeLight, Transform, TriangleMesh,
 };

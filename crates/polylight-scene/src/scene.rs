@@ -17,6 +17,10 @@ mod shape_light;
 mod source;
 mod transform;
 
+/// The largest scene file [`Scene::load`] reads, in bytes (a regular file only: a pipe or a
+/// device is refused before reading).
+pub const MAX_SCENE_BYTES: u64 = 64 << 20;
+
 /// The largest coordinate (and scale, angle or radius) a scene may hold, in absolute value: far
 /// below where f32 renderers overflow (their squares reach 1e24 at most).
 pub const MAX_COORDINATE: f64 = 1e12;
@@ -68,7 +72,17 @@ impl Scene {
     /// folder.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SceneError> {
         let path = path.as_ref();
-        let bytes = std::fs::read(path).map_err(|source| SceneError::Read { path: path.to_owned(), source })?;
+        let read_error = |source| SceneError::Read { path: path.to_owned(), source };
+        let metadata = std::fs::metadata(path).map_err(read_error)?;
+        if !metadata.is_file() || metadata.len() > MAX_SCENE_BYTES {
+            let why = if metadata.is_file() {
+                format!("{} bytes, more than the {MAX_SCENE_BYTES} a scene file may have", metadata.len())
+            } else {
+                "not a regular file".to_owned()
+            };
+            return Err(read_error(std::io::Error::new(std::io::ErrorKind::InvalidInput, why)));
+        }
+        let bytes = std::fs::read(path).map_err(read_error)?;
         let text = String::from_utf8(bytes).map_err(|e| {
             let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
             let line = valid.iter().filter(|&&b| b == b'\n').count() + 1;

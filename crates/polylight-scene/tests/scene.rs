@@ -491,3 +491,16 @@ fn invalid_utf8_names_its_line() {
     assert_eq!(err.line(), Some(line), "{err}");
     assert!(err.to_string().contains("not valid UTF-8") && err.to_string().contains("column 11"), "{err}");
 }
+
+/// `Scene::load` reads regular files only, of at most `MAX_SCENE_BYTES`.
+#[test]
+fn only_regular_scene_files_of_bounded_size_are_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let err = Scene::load(dir.path()).expect_err("a directory").to_string();
+    assert!(err.contains("not a regular file"), "{err}");
+    let big = dir.path().join("big.toml");
+    let file = std::fs::File::create(&big).unwrap();
+    file.set_len(polylight_scene::MAX_SCENE_BYTES + 1).unwrap();
+    let err = Scene::load(&big).expect_err("too large").to_string();
+    assert!(err.contains("more than the 67108864 a scene file may have"), "{err}");
+}

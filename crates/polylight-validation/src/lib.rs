@@ -35,6 +35,7 @@
 pub mod accuracy;
 pub mod configs;
 pub mod horizon_leak;
+pub mod mutate;
 pub mod published;
 
 pub use accuracy::{

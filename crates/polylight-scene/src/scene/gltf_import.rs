@@ -78,6 +78,13 @@ pub(crate) fn import(path: &Path) -> Result<GltfFile, GltfError> {
 fn import_unguarded(path: &Path) -> Result<GltfFile, GltfError> {
     let bytes = std::fs::read(path).map_err(|e| GltfError::Read(e.to_string()))?;
     let read = |e: gltf::Error| GltfError::Read(e.to_string());
+    // gltf 1.4 subtracts the 12-byte header from a GLB's declared length unchecked.
+    if bytes.starts_with(b"glTF") && bytes.len() >= 12 {
+        let length = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
+        if length < 12 {
+            return Err(GltfError::Read(format!("GLB header: length {length} is shorter than the 12-byte header")));
+        }
+    }
     let gltf::Gltf { document, blob } = gltf::Gltf::from_slice_without_validation(&bytes).map_err(read)?;
     let json = document.into_json();
     if !json.asset.version.starts_with("2.") {
