@@ -68,7 +68,9 @@ clipped to the hemisphere; the light has radiance 1. With --reference the answer
 technique, the seed of line n derived from --seed and n, so the output does not depend on the
 number of threads).
 A line that cannot be answered gives {\"id\": ..., \"error\": \"...\"} naming the field (id null when
-it cannot be recovered); the other lines are still answered and the exit status is 1.";
+it cannot be recovered); the other lines are still answered and the exit status is 1. A line
+longer than 1 MiB is such an error. Answers are written and flushed as soon as their lines are
+read, so a client may write one query and wait for its answer.";
 
 /// Arguments of `polylight eval`.
 #[derive(clap::Args)]
