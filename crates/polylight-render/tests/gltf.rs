@@ -361,6 +361,7 @@ fn unusable_gltf_content_is_an_error_naming_what() {
         (Box::new(|j| j["materials"][0]["pbrMetallicRoughness"]["baseColorFactor"][0] = 2.0.into()), "baseColorFactor"),
         (Box::new(|j| j["buffers"][0]["uri"] = "missing.bin".into()), "cannot read glTF"),
         (Box::new(|j| j["nodes"][0]["scale"] = vec![0.0, 1.0, 1.0].into()), "singular"),
+        (Box::new(|j| j["nodes"][0]["scale"] = vec![3e38, 1.0, 1.0].into()), "beyond the ±1e12 a scene may span"),
         (Box::new(|j| j["asset"]["version"] = "1.0".into()), "only glTF 2.x files are read"),
         (Box::new(|j| j["buffers"][0]["uri"] = "/etc/passwd".into()), "buffers[0].uri `/etc/passwd`: only files in"),
         (Box::new(|j| j["buffers"][0]["uri"] = "../cube.bin".into()), "buffers[0].uri `../cube.bin`"),

@@ -281,6 +281,14 @@ fn read_primitive(
     if let Some(k) = positions.iter().position(|p| !p.is_finite()) {
         return Err(format!("vertex {k} is not finite after the node transforms"));
     }
+    // Checked here, before emissive triangles are merged, so that the error says what is wrong.
+    let limit = super::MAX_COORDINATE;
+    if let Some(k) = positions.iter().position(|p| p.abs().max_element() > limit) {
+        return Err(format!(
+            "vertex {k} lies at {:?} after the node transforms, beyond the ±{limit:e} a scene may span",
+            positions[k].to_array()
+        ));
+    }
     let normals = match primitive.get(&gltf::Semantic::Normals) {
         Some(a) => {
             let normals = read_vec3(&a, buffers).map_err(|e| format!("NORMAL accessor {}: {e}", a.index()))?;
