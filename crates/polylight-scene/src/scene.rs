@@ -135,7 +135,7 @@ impl Scene {
                     objects.push(Object::parse_primitive(&src, raw_object, shape, &at, o.span(), &by_name)?);
                 }
                 None => {
-                    let (first_mesh, first_light) = (meshes.len(), emissive.len());
+                    let first_light = emissive.len();
                     let parts = gltf_object::SceneParts {
                         materials: &mut materials,
                         by_name: &mut by_name,
@@ -144,9 +144,9 @@ impl Scene {
                         lights: &mut emissive,
                     };
                     objects.extend(gltf_object::parse_gltf_object(&src, raw_object, &at, o.span(), base_dir, parts)?);
-                    // The file's positions as read (local), and its emissive lights (world).
-                    let points = meshes[first_mesh..].iter().flat_map(|m| m.positions.iter().copied());
-                    let points = points.chain(emissive[first_light..].iter().flat_map(|l: &Light| l.vertices.clone()));
+                    // Its emissive lights, with the object's transform (the import checked the
+                    // file's own positions).
+                    let points = emissive[first_light..].iter().flat_map(|l: &Light| l.vertices.iter().copied());
                     within_extent(&src, points, &at, o.span())?;
                 }
             }

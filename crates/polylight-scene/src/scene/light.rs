@@ -106,12 +106,8 @@ impl Light {
         if !(intensity.is_finite() && intensity >= 0.0) {
             return Err(format!("intensity must be finite and >= 0, got {intensity}"));
         }
-        if color.max_element() * intensity > super::MAX_RADIANCE {
-            return Err(format!(
-                "radiance {:e} is more than the {:e} a light may have",
-                color.max_element() * intensity,
-                super::MAX_RADIANCE
-            ));
+        if let Some(message) = super::source::radiance_error(color, intensity, 1.0) {
+            return Err(message);
         }
         let polygon = Polygon::new(&vertices).map_err(|e| e.to_string())?;
         Ok(Self { vertices, color, intensity, two_sided, polygon, texture: None })

@@ -141,19 +141,10 @@ impl Source<'_> {
         if intensity < 0.0 {
             return Err(self.error(value.span(), field, format!("must be >= 0, got {intensity}")));
         }
-        let brightest = color.max_element() * intensity * texel;
-        if brightest > MAX_RADIANCE {
-            return Err(self.error(
-                value.span(),
-                field,
-                format!(
-                    "the light's radiance (colour x intensity{}) reaches {brightest:e}, more than the {MAX_RADIANCE:e} \
-                     a light may have (f32 images and their variances must stay finite)",
-                    if texel == 1.0 { "" } else { " x brightest texel" }
-                ),
-            ));
+        match radiance_error(color, intensity, texel) {
+            Some(message) => Err(self.error(value.span(), field, message)),
+            None => Ok(intensity),
         }
-        Ok(intensity)
     }
 
     /// A colour: three finite numbers, none negative.
@@ -209,4 +200,17 @@ fn header(code: &str) -> Option<&str> {
     let bare =
         !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.' | ' '));
     bare.then_some(name)
+}
+
+/// Why a light of `color`, `intensity` and brightest texel `texel` (1 without a texture) is
+/// too bright for the renderers ([`MAX_RADIANCE`]), or None.
+pub(crate) fn radiance_error(color: DVec3, intensity: f64, texel: f64) -> Option<String> {
+    let brightest = color.max_element() * intensity * texel;
+    (brightest > MAX_RADIANCE).then(|| {
+        format!(
+            "the light's radiance (colour x intensity{}) reaches {brightest:e}, more than the {MAX_RADIANCE:e} \
+             a light may have (f32 images and their variances must stay finite)",
+            if texel == 1.0 { "" } else { " x brightest texel" }
+        )
+    })
 }
