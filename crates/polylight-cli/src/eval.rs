@@ -190,7 +190,7 @@ pub fn run(args: &EvalArgs) -> Result<ExitCode> {
                 Err(_) => break,
             }
         }
-        let answers: Vec<Option<Answer>> = batch.par_iter().map(|line| evaluator.answer_line(line)).collect();
+        let answers: Vec<Option<Answer>> = batch.par_iter().map(|line| evaluator.answer(line)).collect();
         let mut text = String::new();
         for answer in answers.into_iter().flatten() {
             all_ok &= answer.ok;
@@ -232,8 +232,7 @@ fn read_line_limited(input: &mut impl BufRead, max: usize, bytes: &mut Vec<u8>) 
         let room = (max + 1).saturating_sub(bytes.len());
         bytes.extend_from_slice(&buffer[..used.min(room)]);
         input.consume(used);
-        let content = bytes.strip_suffix(b"\n").map_or(bytes.len(), <[u8]>::len);
-        too_long |= content > max || (!done && bytes.len() > max);
+        too_long |= bytes.strip_suffix(b"\n").map_or(bytes.len(), <[u8]>::len) > max;
         if done {
             return Ok(Some(too_long));
         }
@@ -290,23 +289,21 @@ struct Failure<'a> {
 }
 
 impl Evaluator {
-    /// [`Self::answer`], or an error for a line longer than [`MAX_LINE_BYTES`].
-    fn answer_line(&self, line: &InputLine) -> Option<Answer> {
-        if !line.too_long {
-            return self.answer(line.number, &line.bytes);
-        }
-        let message = format!("line {} is longer than the {MAX_LINE_BYTES} bytes a query may have", line.number);
-        let id = query::recover_id(&String::from_utf8_lossy(&line.bytes));
-        let json = serde_json::to_string(&Failure { id: &id, error: &message }).unwrap_or_default();
-        Some(Answer { json, ok: false })
-    }
-
-    /// The answer to input line `number` (1-based), None for a blank line. Total: a panic in
-    /// the libraries becomes an error line rather than taking the other lines down with it.
-    fn answer(&self, number: u64, bytes: &[u8]) -> Option<Answer> {
-        let bytes = bytes.strip_suffix(b"\n").unwrap_or(bytes);
+    /// The answer to an input line, None for a blank line; a line longer than
+    /// [`MAX_LINE_BYTES`] is an error. Total: a panic in the libraries becomes an error line
+    /// rather than taking the other lines down with it.
+    fn answer(&self, line: &InputLine) -> Option<Answer> {
+        let number = line.number;
+        let bytes = line.bytes.strip_suffix(b"\n").unwrap_or(&line.bytes);
         let bytes = bytes.strip_suffix(b"\r").unwrap_or(bytes);
-        let (id, result) = match panic::catch_unwind(AssertUnwindSafe(|| self.respond(number, bytes))) {
+        let respond = || {
+            if line.too_long {
+                let message = format!("line {number} is longer than the {MAX_LINE_BYTES} bytes a query may have");
+                return Some((query::recover_id(&String::from_utf8_lossy(bytes)), Err(message)));
+            }
+            self.respond(number, bytes)
+        };
+        let (id, result) = match panic::catch_unwind(AssertUnwindSafe(respond)) {
             Ok(Some(response)) => response,
             Ok(None) => return None,
             Err(_) => (

@@ -8,6 +8,8 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
 
+mod common;
+
 /// What one run of the binary gave.
 struct Run {
     lines: Vec<Value>,
@@ -18,23 +20,7 @@ struct Run {
 /// Runs `polylight eval ARGS` with `input` on stdin (fed from a thread so large inputs cannot
 /// deadlock against a full stdout pipe).
 fn eval_with_env(args: &[&str], env: &[(&str, &str)], input: impl Into<Vec<u8>>) -> Run {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_polylight"))
-        .arg("eval")
-        .args(args)
-        .envs(env.iter().copied())
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("start polylight");
-    let mut stdin = child.stdin.take().expect("stdin");
-    let input = input.into();
-    let feeder = std::thread::spawn(move || {
-        // The process may exit early (bad arguments); a broken pipe is then expected.
-        let _ = stdin.write_all(&input);
-    });
-    let output = child.wait_with_output().expect("run polylight");
-    feeder.join().expect("feeder thread");
+    let output = common::run_with_stdin(&[&["eval"][..], args].concat(), None, env, input.into());
     let stdout = String::from_utf8(output.stdout).expect("stdout is UTF-8");
     let lines = stdout
         .lines()

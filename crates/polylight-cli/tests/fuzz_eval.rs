@@ -11,8 +11,8 @@
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use serde_json::{Value, json};
-use std::io::Write;
-use std::process::{Command, Stdio};
+
+mod common;
 
 const LINES: usize = 10_000;
 const LONG_LINES: usize = 1_000_000;
@@ -131,18 +131,8 @@ fn fuzz_eval(lines: usize, seed: u64) {
     let mut rng = Pcg64::seed_from_u64(seed);
     let seeds = seeds();
     let inputs: Vec<String> = (0..lines).map(|n| line(&mut rng, &seeds, n)).collect();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_polylight"))
-        .arg("eval")
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("start polylight");
-    let mut stdin = child.stdin.take().expect("stdin");
     let text: String = inputs.iter().map(|l| format!("{l}\n")).collect();
-    let feeder = std::thread::spawn(move || stdin.write_all(text.as_bytes()));
-    let output = child.wait_with_output().expect("run polylight");
-    feeder.join().expect("feeder").expect("write stdin");
+    let output = common::run_with_stdin(&["eval"], None, &[], text.into_bytes());
     let stdout = String::from_utf8(output.stdout).expect("UTF-8 answers");
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(!stderr.contains("panicked"), "seed {seed}: {stderr}");

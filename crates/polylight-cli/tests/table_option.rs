@@ -113,20 +113,9 @@ fn bad_tables_and_impossible_combinations_are_refused_by_name() {
     // eval's reference integrates GGX: with a Beckmann table it is refused by name, while the
     // table's own LTC answer is given.
     let eval = |args: &[&str]| {
-        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_polylight"))
-            .arg("eval")
-            .args(args)
-            .current_dir(dir.dir())
-            .stdin(std::process::Stdio::piped())
-            .stdout(std::process::Stdio::piped())
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .unwrap();
         let query =
             r#"{"roughness":0.5,"view":[0,0,1],"two_sided":true,"polygon":[[-1,-1,1],[1,-1,1],[1,1,1],[-1,1,1]]}"#;
-        // A refused run may exit before reading: a broken pipe is then expected.
-        let _ = std::io::Write::write_all(&mut child.stdin.take().unwrap(), format!("{query}\n").as_bytes());
-        child.wait_with_output().unwrap()
+        common::run_with_stdin(&[&["eval"][..], args].concat(), Some(dir.dir()), &[], format!("{query}\n").into_bytes())
     };
     let out = eval(&["--table", &beckmann, "--reference", "--samples", "64"]);
     let err = stderr(&out);
